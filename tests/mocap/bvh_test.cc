@@ -1,7 +1,10 @@
 #include "wbmo/mocap/bvh.h"
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <numbers>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +34,64 @@ TEST(Bvh, EveryShippedCmuClipParsesWithItsExactFrameCount) {
     const Recording all = ReadBvh(CmuClip(id), {.drop_first_frame = BvhOptions::DropFirst::kNo});
     EXPECT_EQ(all.frames(), frames);
   }
+}
+
+// Frames: line of subject 115's nine box lifts (60 fps, T-pose first).
+const std::map<int, int> k115Frames = {{1, 470}, {2, 401}, {3, 453}, {4, 382}, {5, 586},
+                                       {6, 358}, {7, 417}, {8, 487}, {9, 400}};
+
+TEST(Bvh, Subject115ClipsParseAt60Fps) {
+  for (const auto& [trial, frames] : k115Frames) {
+    SCOPED_TRACE(trial);
+    const Recording rec = ReadBvh(test::Cmu115Clip(trial));
+    EXPECT_EQ(rec.frames(), frames - 1);
+    EXPECT_EQ(rec.skeleton, "cmu31");
+    EXPECT_NEAR(rec.frame_rate, 1.0 / 0.0166667, 1e-9);
+    EXPECT_EQ(rec.file_frame_rate, rec.frame_rate);
+    EXPECT_FALSE(rec.frame_rate_overridden());
+  }
+}
+
+std::string ReadBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Bvh, ReadsTheMixedLineEndingsOfSubject115) {
+  // The shipped file as published: CRLF everywhere but four LF lines (ROOT, Frames:,
+  // Frame Time:, first motion line). If git ever normalizes it, this fails first.
+  const std::string raw = ReadBytes(test::Cmu115Clip(6));
+  std::size_t crlf = 0, lf = 0;
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    if (raw[i] == '\n') (i > 0 && raw[i - 1] == '\r' ? crlf : lf)++;
+  EXPECT_EQ(crlf, 541u);
+  EXPECT_EQ(lf, 4u);
+  // The same text with LF only and with CRLF only reads to the same recording.
+  std::string lf_only, crlf_only;
+  for (char c : raw)
+    if (c != '\r') lf_only += c;
+  for (char c : lf_only) crlf_only += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const auto dir = std::filesystem::temp_directory_path() / "wbmo_bvh_line_endings";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "lf.bvh", std::ios::binary) << lf_only;
+  std::ofstream(dir / "crlf.bvh", std::ios::binary) << crlf_only;
+  const Recording mixed = ReadBvh(test::Cmu115Clip(6));
+  ASSERT_EQ(mixed.frames(), 357);
+  for (const char* name : {"lf.bvh", "crlf.bvh"}) {
+    SCOPED_TRACE(name);
+    const Recording other = ReadBvh(dir / name);
+    ASSERT_EQ(other.frames(), mixed.frames());
+    EXPECT_EQ(other.frame_rate, mixed.frame_rate);
+    ASSERT_EQ(other.segments.size(), mixed.segments.size());
+    for (std::size_t s = 0; s < mixed.segments.size(); ++s) {
+      EXPECT_EQ(other.segments[s].name, mixed.segments[s].name);
+      EXPECT_EQ(other.position[s], mixed.position[s]);
+      EXPECT_EQ(other.orientation[s], mixed.orientation[s]);
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Bvh, BoneLengthsAreConstantOverAllFrames) {

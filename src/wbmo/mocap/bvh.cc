@@ -282,6 +282,7 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
   rec.format = "bvh";
   rec.label = file.stem().string();
   rec.frame_rate = 1.0 / dt;
+  rec.file_frame_rate = rec.frame_rate;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     Segment s;
     s.name = joints[j].name;

@@ -204,6 +204,7 @@ Recording ReadMvnx(const std::filesystem::path& file) {
     have_subject = true;
     root_where = xml.Where();
     b.rec.frame_rate = ParsePositive(xml, "frameRate");
+    b.rec.file_frame_rate = b.rec.frame_rate;
     const std::string* label = xml.Attribute("label");
     b.rec.label = label ? *label : file.stem().string();
     while (xml.Next() == Token::kStart) {

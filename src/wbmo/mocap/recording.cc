@@ -72,6 +72,13 @@ void TransformRecording(Recording* rec, const Mat3& R, const Vec3& t) {
   if (rec->has_com()) rec->com = (R * rec->com).colwise() + t;
 }
 
+void OverrideFrameRate(Recording* rec, double hz, const ErrorContext& where) {
+  if (!std::isfinite(hz) || !(hz > 0.0) || hz > kMaxFrameRate)
+    Fail(where, "frame rate must be a finite number of Hz in (0, {}], got {}", kMaxFrameRate, hz);
+  if (!(rec->file_frame_rate > 0.0)) rec->file_frame_rate = rec->frame_rate;
+  rec->frame_rate = hz;
+}
+
 Recording SliceRecording(const Recording& rec, int begin, int end) {
   if (begin < 0 || end >= rec.frames() || end < begin)
     Fail({rec.source.string(), 0, ""}, "frames {}..{} are not inside 0..{}", begin, end,

@@ -42,7 +42,8 @@ struct Recording {
   std::string version;           // MVNX version attribute ("3", "4"); empty for BVH
   std::string skeleton;          // detected skeleton: "xsens23", "cmu31" or "" (unknown)
   std::string label;             // subject label (MVNX) or file stem
-  double frame_rate = 0.0;       // Hz, > 0
+  double frame_rate = 0.0;       // Hz, > 0: the rate the frames are timed at (time(), duration())
+  double file_frame_rate = 0.0;  // Hz as the file states it; differs after OverrideFrameRate
   std::vector<Segment> segments;
   std::vector<Eigen::Matrix3Xd> position;     // [segment] 3 x F, m
   std::vector<Eigen::Matrix4Xd> orientation;  // [segment] 4 x F, (w, x, y, z)
@@ -52,6 +53,9 @@ struct Recording {
   double duration() const { return frames() > 1 ? (frames() - 1) / frame_rate : 0.0; }  // s
   double time(int frame) const { return frame / frame_rate; }                           // s
   bool has_com() const { return com.cols() > 0; }
+  bool frame_rate_overridden() const {
+    return file_frame_rate > 0.0 && frame_rate != file_frame_rate;
+  }
 
   // Index of a segment name; -1 when absent.
   int FindSegment(const std::string& name) const;
@@ -82,6 +86,17 @@ Quat SegmentOrientation(const Recording& rec, int segment, int frame);
 // Applies the rigid transform p' = R p + t, q' = R q to every position, orientation and
 // the CoM of the recording (R a rotation matrix).
 void TransformRecording(Recording* rec, const Mat3& R, const Vec3& t);
+
+// Largest frame rate OverrideFrameRate accepts, Hz.
+inline constexpr double kMaxFrameRate = 1000.0;
+
+// Times the frames at `hz` instead of the rate the file states, for a file whose stated
+// rate is wrong (e.g. captured at 60 Hz, labelled 120 Hz). Frames and poses stay as they
+// are; every time stamp t = frame / hz is scaled by frame_rate / hz, so durations scale by
+// that factor, speeds by its inverse and accelerations by its inverse squared.
+// file_frame_rate keeps the file's rate. Throws wbmo::Error at `where` (the manifest key)
+// unless hz is finite and in (0, kMaxFrameRate].
+void OverrideFrameRate(Recording* rec, double hz, const ErrorContext& where);
 
 // Frames [begin, end] (inclusive) of `rec` as a new recording.
 Recording SliceRecording(const Recording& rec, int begin, int end);

@@ -54,6 +54,8 @@ Table ToTable(const Demonstration& d) {
   t.SetMeta("duration", Num(d.duration));
   t.SetMeta("window", Num(d.t0) + ":" + Num(d.t1));
   t.SetMeta("picking_hand", d.picking_hand);
+  if (d.frame_rate > 0.0) t.SetMeta("frame_rate", Num(d.frame_rate));
+  if (d.file_frame_rate > 0.0) t.SetMeta("file_frame_rate", Num(d.file_frame_rate));
   if (!d.group.empty()) t.SetMeta("group", d.group);
   t.SetMeta("robot", d.robot);
   t.SetMeta("com_source", d.com_source);
@@ -85,6 +87,13 @@ Demonstration FromTable(const Table& t) {
   if (d.picking_hand != "left" && d.picking_hand != "right")
     Fail({t.source, 0, "picking_hand"}, "expected left or right, got '{}'", d.picking_hand);
   d.group = t.HasMeta("group") ? t.Meta("group") : "";
+  for (auto [key, out] :
+       {std::pair{"frame_rate", &d.frame_rate}, std::pair{"file_frame_rate", &d.file_frame_rate}}) {
+    if (!t.HasMeta(key)) continue;
+    *out = t.MetaNumber(key);
+    if (!std::isfinite(*out) || !(*out > 0.0))
+      Fail({t.source, 0, key}, "expected a positive frame rate in Hz, got '{}'", t.Meta(key));
+  }
   d.robot = t.HasMeta("robot") ? t.Meta("robot") : "";
   d.com_source = t.HasMeta("com_source") ? t.Meta("com_source") : "";
   for (const auto& [key, value] : t.meta) {

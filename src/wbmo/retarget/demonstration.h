@@ -4,6 +4,7 @@
 //   # id: r1                         # source: data/cmu/13_29.bvh
 //   # duration: 2.767                (s, of the window in the recording)
 //   # window: 31.633:34.400          (s)   # picking_hand: left
+//   # frame_rate: 60, file_frame_rate: 60   (Hz; differ when the manifest overrides the rate)
 //   # ratio.leg: 0.43 ... ratio.waist, ratio.com, ratio.hands, chains.hands: arm+trunk,
 //   # human_length.leg, robot_length.leg, ..., robot, group, com_source, samples
 //   phase,waist_x,waist_y,waist_z,com_x,...,rhand_z,human_waist_x,...,human_rhand_z
@@ -36,6 +37,9 @@ struct Demonstration {
   std::string com_source;     // "file" or "de Leva 1996"
   double duration = 0.0;      // s
   double t0 = 0.0, t1 = 0.0;  // window in the recording, s
+  // Frame rate the recording was timed at and the rate its file states (Hz; they differ
+  // when a manifest entry overrides it); 0 when not known (CSV without the keys).
+  double frame_rate = 0.0, file_frame_rate = 0.0;
   std::map<std::string, double> human_length;  // chain -> m
   std::map<std::string, double> robot_length;  // chain -> m
   std::map<std::string, double> ratio;         // chain and quantity (waist, com, hands) -> k

@@ -1,6 +1,9 @@
 #include "wbmo/retarget/manifest.h"
 
+#include <cmath>
 #include <set>
+
+#include <fmt/format.h>
 
 #include "wbmo/common/error.h"
 #include "wbmo/common/yaml.h"
@@ -45,6 +48,15 @@ Manifest LoadManifest(const std::filesystem::path& file) {
       if (e.note.empty())
         y.Fail("max_foot_motion", "a per-entry step limit needs a 'note' saying why");
     }
+    if (y.Has("frame_rate")) {
+      e.frame_rate = y.Get<double>("frame_rate");
+      if (!std::isfinite(e.frame_rate) || !(e.frame_rate > 0.0) ||
+          e.frame_rate > mocap::kMaxFrameRate)
+        y.Fail("frame_rate", fmt::format("expected a finite frame rate in (0, {}] Hz, got {}",
+                                         mocap::kMaxFrameRate, e.frame_rate));
+      if (e.note.empty())
+        y.Fail("frame_rate", "a frame-rate override needs a 'note' giving the evidence");
+    }
     y.Finish();
     m.entries.push_back(std::move(e));
   }
@@ -68,15 +80,27 @@ mocap::LiftWindow SelectEntryWindow(const ManifestEntry& entry, const mocap::Rec
   return lifts[0];
 }
 
+mocap::Recording ReadEntryRecording(const ManifestEntry& entry) {
+  mocap::Recording rec = mocap::ReadRecording(entry.file);
+  if (entry.frame_rate > 0.0) {
+    ErrorContext where = entry.where;
+    where.element = "demonstrations." + entry.id + ".frame_rate";
+    mocap::OverrideFrameRate(&rec, entry.frame_rate, where);
+  }
+  return rec;
+}
+
 Demonstration MakeDemonstration(const ManifestEntry& entry, const RobotTargets& robot,
                                 const RetargetOptions& options) {
-  const mocap::Recording rec = mocap::ReadRecording(entry.file);
+  const mocap::Recording rec = ReadEntryRecording(entry);
   const mocap::SkeletonRoles roles =
       entry.roles.empty() ? mocap::DefaultRoles(rec) : mocap::LoadRoles(rec, entry.roles);
   const mocap::LiftWindow w = SelectEntryWindow(entry, rec, roles);
   Demonstration d = Retarget(rec, roles, w, robot, options);
   d.id = entry.id;
   d.group = entry.group;
+  d.frame_rate = rec.frame_rate;
+  d.file_frame_rate = rec.file_frame_rate;
   return d;
 }
 

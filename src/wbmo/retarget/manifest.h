@@ -7,8 +7,16 @@
 //       group: straight              # straight (back straight, r) or bent (s)
 //       max_foot_motion: 0.07        # optional: per-entry step limit (m), needs a note
 //       roles: roles.yaml            # optional: skeleton roles file (mocap/skeleton.h)
+//       frame_rate: 60               # optional: true capture rate (Hz), needs a note
 //       note: why                    # optional text
 // Each entry must select exactly one accepted lift window.
+//
+// frame_rate overrides the rate the file states, for recordings known to be timed wrongly
+// (some public CMU conversions play at twice the capture rate). It must be a finite number
+// in (0, 1000] Hz and come with a note giving the evidence. It is applied right after
+// reading (mocap::OverrideFrameRate: the frames stay, every time stamp is rescaled), so
+// window times (auto@T, T0:T1), lift detection and the demonstration's duration all use
+// the corrected rate; the demonstration records both rates (frame_rate, file_frame_rate).
 #pragma once
 
 #include <filesystem>
@@ -28,6 +36,7 @@ struct ManifestEntry {
   std::string group;            // "straight" or "bent"
   std::filesystem::path roles;  // empty = the skeleton's defaults
   mocap::LiftOptions lift;      // defaults, with the entry's overrides
+  double frame_rate = 0.0;      // Hz; 0 = the rate the file states
   std::string note;
   ErrorContext where;  // manifest file and line of the entry
 };
@@ -47,7 +56,11 @@ Manifest LoadManifest(const std::filesystem::path& file);
 // The path of the shipped manifest in the source tree (data/demos/manifest.yaml).
 std::filesystem::path DefaultManifestPath();
 
-// The demonstration of one manifest entry: reads the recording, resolves the roles,
+// The entry's recording: read, then timed at the entry's frame_rate when it gives one.
+mocap::Recording ReadEntryRecording(const ManifestEntry& entry);
+
+// The demonstration of one manifest entry: reads the recording (ReadEntryRecording),
+// resolves the roles,
 // selects its single lift window, retargets it to `robot` (Eq. 10) and sets id and
 // group. This is what the experiment code calls. Throws wbmo::Error at the entry's
 // line when the window selects no lift or several.
