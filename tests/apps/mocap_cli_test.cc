@@ -58,6 +58,12 @@ TEST(MocapCli, LiftsListsAcceptedAndRejectedWindows) {
   EXPECT_EQ(accepted, 4);
   const CliRun text = Wbmo("mocap lifts " + Src("data/cmu/74_08.bvh"));
   EXPECT_THAT(text.out, HasSubstr("rejected: does not start standing"));
+  // A subject 115 clip (CRLF line endings) holds exactly one lift.
+  const CliRun one = Wbmo("mocap lifts " + Src("data/cmu/115/115_06.bvh") + " --json");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto k = nlohmann::json::parse(one.out);
+  ASSERT_EQ(k["lifts"].size(), 1u);
+  EXPECT_TRUE(k["lifts"][0]["accepted"].get<bool>());
 }
 
 TEST(MocapCli, ConvertWritesMvnxThatReadsBack) {
@@ -100,14 +106,27 @@ TEST(RetargetCli, OneFileWithPlot) {
 }
 
 TEST(RetargetCli, ManifestProducesEveryDemonstration) {
+  // The shipped set: Table I, r1-r4 and s1-s5 from CMU subject 115, timed at the files' 60 fps
+  // (Frame Time 0.0166667 s).
   const fs::path dir = Scratch() / "demos";
   const CliRun r = Wbmo("retarget --manifest " + Src("data/demos/manifest.yaml") + " --robot " +
                         Src("models/icub") + " --out-dir '" + dir.string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["demonstrations"].size(), 5u);
-  for (const char* id : {"r1", "r2", "s1", "s2", "s3"})
-    EXPECT_TRUE(fs::exists(dir / (std::string(id) + ".csv"))) << id;
+  ASSERT_EQ(j["demonstrations"].size(), 9u);
+  for (const char* id : {"r1", "r2", "r3", "r4", "s1", "s2", "s3", "s4", "s5"}) {
+    SCOPED_TRACE(id);
+    const fs::path csv = dir / (std::string(id) + ".csv");
+    ASSERT_TRUE(fs::exists(csv));
+    EXPECT_THAT(ReadFile(csv), HasSubstr("115/115_0"));
+    EXPECT_THAT(ReadFile(csv), HasSubstr("# frame_rate: 59.9998"));
+  }
+  // The earlier set still works from its own manifest.
+  const CliRun old =
+      Wbmo("retarget --manifest " + Src("data/demos/cmu_mixed.yaml") + " --robot " +
+           Src("models/icub") + " --out-dir '" + (Scratch() / "old").string() + "' --json");
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_EQ(nlohmann::json::parse(old.out)["demonstrations"].size(), 5u);
 }
 
 TEST(RetargetCli, RejectedAndEmptyWindowsAreErrors) {

@@ -148,6 +148,47 @@ TEST(Lift, SingleLiftOfEachOtherCompleteClip) {
   EXPECT_THAT(Load("77_08").lifts[0].reason, HasSubstr("foot moved"));
 }
 
+// Subject 115's nine box lifts as measured (data/demos/README.md): one accepted lift per clip,
+// both hands down together, and the measured class: squats (06-09: legs bent to less than
+// 0.55 of their length, trunk under 35 deg) and stoops (01-05: legs nearly straight, trunk
+// 65-80 deg from vertical).
+TEST(Lift, Subject115HasOneTwoHandedLiftPerClipOfTheMeasuredKind) {
+  const struct {
+    int trial;
+    double t0, t1, lowest_at;
+    bool squat;
+  } kExpected[] = {
+      {1, 1.27, 3.50, 2.23, false}, {2, 0.65, 3.33, 1.60, false}, {3, 1.10, 3.82, 2.10, false},
+      {4, 0.83, 3.22, 1.65, false}, {5, 1.83, 4.22, 2.72, false}, {6, 0.83, 2.93, 1.62, true},
+      {7, 1.08, 3.63, 2.02, true},  {8, 1.30, 4.02, 2.15, true},  {9, 1.05, 3.35, 2.10, true}};
+  for (const auto& e : kExpected) {
+    SCOPED_TRACE(e.trial);
+    Clip c;
+    c.rec = ReadBvh(test::Cmu115Clip(e.trial));
+    c.roles = DefaultRoles(c.rec);
+    c.signals = ComputeLiftSignals(c.rec, c.roles);
+    c.lifts = DetectLifts(c.rec, c.roles);
+    ASSERT_EQ(c.lifts.size(), 1u);
+    const LiftWindow& w = c.lifts[0];
+    ASSERT_TRUE(w.accepted) << w.reason;
+    ExpectWellFormed(c, w);
+    EXPECT_NEAR(w.t0, e.t0, 0.05);
+    EXPECT_NEAR(w.t1, e.t1, 0.05);
+    EXPECT_NEAR(w.lowest_time, e.lowest_at, 0.05);
+    EXPECT_LT(std::max(w.foot_relocation[0], w.foot_relocation[1]), 0.03);
+    const int m = w.lowest;
+    EXPECT_LT(std::abs(c.signals.hand_left(m) - c.signals.hand_right(m)), 0.03);
+    if (e.squat) {
+      EXPECT_LT(c.signals.leg_extension(m), 0.55);
+      EXPECT_LT(c.signals.trunk_deg(m), 35.0);
+    } else {
+      EXPECT_GT(c.signals.leg_extension(m), 0.9);
+      EXPECT_GT(c.signals.trunk_deg(m), 65.0);
+      EXPECT_LT(c.signals.trunk_deg(m), 80.0);
+    }
+  }
+}
+
 TEST(Lift, ClipsStartingCrouchedAreRejectedWithAReason) {
   for (const std::string id : {"74_07", "74_08"}) {
     SCOPED_TRACE(id);
