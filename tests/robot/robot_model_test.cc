@@ -225,7 +225,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing_role.yaml", {"frames.right_hand", "required key is missing"}},
         BadCase{"unknown_role_site.yaml", {":13: frames.left_hand", "no site named 'l_glove'"}},
         BadCase{"unknown_joint_in_group.yaml", {"groups.knees[1]", "unknown joint 'r_knees'"}},
-        BadCase{"unknown_group.yaml", {"groups.tail", "unknown joint group"}},
+        BadCase{"reserved_group.yaml", {"groups.all", "other than 'all'"}},
         BadCase{"unknown_key.yaml", {"colour", "unknown key"}},
         BadCase{"unknown_nested_key.yaml", {"limits.l_knee.effort", "unknown key"}},
         BadCase{"missing_model.yaml", {"model", "does not exist", "no_such_robot.xml"}},

@@ -79,6 +79,43 @@ void JointTorques(const RobotModel& model, const RobotData& data, Eigen::Ref<Eig
     tau[static_cast<Eigen::Index>(i)] = data.mj()->actuator_force[joints[i].actuator_id];
 }
 
+Vec3 CenterOfMassWithLoad(const RobotModel& model, const RobotData& data, double load_mass,
+                          const Vec3& p_W_load) {
+  const Vec3 c = CenterOfMass(model, data);
+  if (load_mass <= 0.0) return c;
+  return (model.Mass() * c + load_mass * p_W_load) / (model.Mass() + load_mass);
+}
+
+void JointLimitTorques(const RobotModel& model, const RobotData& data,
+                       Eigen::Ref<Eigen::VectorXd> tau) {
+  const auto& joints = model.joints();
+  if (tau.size() != static_cast<Eigen::Index>(joints.size()))
+    throw Error(fmt::format("JointLimitTorques: tau has {} entries, the robot has {} joints",
+                            tau.size(), joints.size()));
+  tau.setZero();
+  const mjModel* m = model.mj();
+  const mjData* d = data.mj();
+  const bool sparse = mj_isSparse(m);
+  for (int r = 0; r < d->nefc; ++r) {
+    if (d->efc_type[r] != mjCNSTR_LIMIT_JOINT) continue;
+    const int joint = d->efc_id[r];
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      if (joints[i].joint_id != joint) continue;
+      const int dof = joints[i].dof_adr;
+      double j = 0.0;
+      if (sparse) {
+        for (int a = d->efc_J_rowadr[r]; a < d->efc_J_rowadr[r] + d->efc_J_rownnz[r]; ++a)
+          if (d->efc_J_colind[a] == dof) j = d->efc_J[a];
+      } else {
+        j = d->efc_J[static_cast<std::size_t>(r) * static_cast<std::size_t>(m->nv) +
+                     static_cast<std::size_t>(dof)];
+      }
+      tau[static_cast<Eigen::Index>(i)] += j * d->efc_force[r];
+      break;
+    }
+  }
+}
+
 void JointPositions(const RobotModel& model, const RobotData& data, Eigen::Ref<Eigen::VectorXd> q) {
   const auto& joints = model.joints();
   if (q.size() != static_cast<Eigen::Index>(joints.size()))

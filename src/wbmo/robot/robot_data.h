@@ -62,6 +62,11 @@ void FrameJacobian(const RobotModel& model, RobotData* data, int frame, Eigen::R
 // Whole-body centre of mass p_W_com (m) = sum_b m_b p_W_b / sum_b m_b (mj_comPos result).
 Vec3 CenterOfMass(const RobotModel& model, const RobotData& data);
 
+// CoM of the robot plus a point load of `load_mass` kg at p_W_load (m): (M c + m p) / (M + m),
+// M = RobotModel::Mass(). load_mass 0 gives CenterOfMass.
+Vec3 CenterOfMassWithLoad(const RobotModel& model, const RobotData& data, double load_mass,
+                          const Vec3& p_W_load);
+
 // J_W_com (3 x nv): dp_W_com/dt = J qvel (m/s). Needs kinematics current.
 void ComJacobian(const RobotModel& model, RobotData* data, Eigen::Ref<MatRM> J);
 
@@ -69,6 +74,14 @@ void ComJacobian(const RobotModel& model, RobotData* data, Eigen::Ref<MatRM> J);
 // damping and armature are not included (the paper's Eq. 13 torques). tau has size
 // joints().size().
 void JointTorques(const RobotModel& model, const RobotData& data, Eigen::Ref<Eigen::VectorXd> tau);
+
+// tau_i = the torque MuJoCo's joint-limit constraints exert on joints()[i] (N m) in the last
+// mj_step2 / mj_forward: sum over the constraint rows of type mjCNSTR_LIMIT_JOINT of that joint
+// of efc_J[row, dof] * efc_force[row] (dense or sparse constraint Jacobian). It is the load a
+// joint resting on its stop gets for free: a real robot's motor or structure carries it.
+// 0 for a joint away from its limits. tau has size joints().size().
+void JointLimitTorques(const RobotModel& model, const RobotData& data,
+                       Eigen::Ref<Eigen::VectorXd> tau);
 
 // Actuated joint angles q_i = qpos[joints()[i].qpos_adr] (rad), size joints().size().
 void JointPositions(const RobotModel& model, const RobotData& data, Eigen::Ref<Eigen::VectorXd> q);

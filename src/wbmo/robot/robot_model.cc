@@ -262,10 +262,9 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
   // Joint groups.
   {
     const YamlMap gm = y.Map("groups");
-    const auto& known = JointGroupNames();
     for (const std::string& group : gm.Keys()) {
-      if (std::find(known.begin(), known.end(), group) == known.end())
-        gm.Fail(group, fmt::format("unknown joint group (expected one of {})", JoinNames(known)));
+      if (group.empty() || group == "all")
+        gm.Fail(group, "a group needs a name other than 'all' (the controller's every joint)");
       const YAML::Node list = gm.Node(group);
       if (!list.IsSequence()) gm.Fail(group, "expected a list of joint names");
       std::vector<int> members;
@@ -410,12 +409,18 @@ int RobotModel::FrameId(const std::string& role) const {
 }
 
 std::vector<int> RobotModel::GroupJoints(const std::string& group) const {
-  const auto& known = JointGroupNames();
-  if (std::find(known.begin(), known.end(), group) == known.end())
-    throw Error({yaml_file_.string(), 0, group},
-                fmt::format("unknown joint group (expected one of {})", JoinNames(known)));
   auto it = groups_.find(group);
-  return it == groups_.end() ? std::vector<int>{} : it->second;
+  if (it == groups_.end())
+    throw Error({yaml_file_.string(), 0, "groups"},
+                fmt::format("unknown joint group '{}' (the robot's groups: {})", group,
+                            JoinNames(GroupNames())));
+  return it->second;
+}
+
+std::vector<std::string> RobotModel::GroupNames() const {
+  std::vector<std::string> names;
+  for (const auto& [name, members] : groups_) names.push_back(name);
+  return names;
 }
 
 double RobotModel::ChainLength(const std::string& chain) const {

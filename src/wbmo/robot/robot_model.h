@@ -36,13 +36,6 @@ inline const std::vector<std::string>& FrameRoles() {
                                                  "head",      "left_hand",  "right_hand"};
   return roles;
 }
-// The joint groups of the cost weights (paper Eq. 13).
-inline const std::vector<std::string>& JointGroupNames() {
-  static const std::vector<std::string> groups = {"hips",   "torso",  "shoulders", "knees",
-                                                  "ankles", "elbows", "wrists",    "neck"};
-  return groups;
-}
-
 // One actuated hinge joint (one PD position servo drives it).
 struct Joint {
   std::string name;
@@ -56,7 +49,7 @@ struct Joint {
   double torque_limit = 0.0;        // N m (= the actuator's force limit)
   double kp = 0.0;                  // servo stiffness, N m / rad
   double kv = 0.0;                  // servo damping, N m s / rad
-  std::vector<std::string> groups;  // subset of JointGroupNames()
+  std::vector<std::string> groups;  // robot.yaml groups the joint belongs to
 };
 
 class RobotModel {
@@ -87,8 +80,10 @@ class RobotModel {
   int FrameId(const std::string& role) const;
   // role -> site name.
   const std::map<std::string, std::string>& frames() const { return frames_; }
-  // Indices into joints() of a group's members (in model order); throws if unknown group.
+  // Indices into joints() of a group's members (in model order); throws wbmo::Error listing
+  // the robot's groups if unknown. Groups are robot.yaml's (any names, e.g. hips, knees).
   std::vector<int> GroupJoints(const std::string& group) const;
+  std::vector<std::string> GroupNames() const;
 
   // Home posture: nq, floating base included; the base is placed so that the
   // lowest sole touches the floor (Z = 0) and the midpoint of the sole centres

@@ -1,4 +1,4 @@
-# Bad robot.yaml for tests/robot/robot_model_test.cc: an unknown joint group
+# Bad robot.yaml for tests/robot/robot_model_test.cc: a joint group named "all" (reserved)
 # wbmo robot description of the iCub-sized humanoid (models/icub/README.md gives the
 # source of every number). Angles in rad, torques in N m, velocities in rad/s.
 name: icub
@@ -25,7 +25,7 @@ groups:
   elbows: [l_elbow, r_elbow]
   wrists: [l_wrist_prosup, r_wrist_prosup]
   neck: [neck_pitch, neck_roll, neck_yaw]
-  tail: [neck_yaw]
+  all: [neck_yaw]
 
 # Per joint: torque limit (must equal the MJCF actuator forcerange when the MJCF has one)
 # and velocity limit. Legs: published (hip pitch 55.5 N m / 5.1 rad/s, other leg joints
