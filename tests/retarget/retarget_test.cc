@@ -78,7 +78,9 @@ TEST(Retarget, BothRobotHandsFollowThePickingHandInXAndZ) {
   const Case c = Load("13_29", 17.0);  // bend-over 1: right hand picks, left stays high
   ASSERT_EQ(c.window.picking_hand, "right");
   const RobotTargets robot = test::IcubLikeTargets();
-  const Demonstration d = Retarget(c.rec, c.roles, c.window, robot);
+  RetargetOptions floor;
+  floor.hands_frame = HandsFrame::kFloor;  // the floor-frame rule, checked at the end
+  const Demonstration d = Retarget(c.rec, c.roles, c.window, robot, floor);
   EXPECT_EQ(d.picking_hand, "right");
   const Eigen::Matrix3Xd l = d.Trajectory("lhand"), r = d.Trajectory("rhand");
   const Vec3 l0 = robot.home_position.at("lhand"), r0 = robot.home_position.at("rhand");
@@ -96,6 +98,38 @@ TEST(Retarget, BothRobotHandsFollowThePickingHandInXAndZ) {
   // Robot hand Z drop = k_hands times the human picking hand's drop.
   EXPECT_NEAR(r0.z() - r.row(2).minCoeff(), d.ratio.at("hands") * (hr(2, 0) - hr.row(2).minCoeff()),
               1e-12);
+}
+
+TEST(Retarget, HandsRelativeToThePelvisScaleEachPartByItsOwnChain) {
+  // Eq. 10 "relative to a base link": D = k_hands (h(z) - h(0)) + k_waist (p(z) - p(0)) with
+  // h = hand - pelvis and p = pelvis, worked out by hand at every sample from the human
+  // trajectories the demonstration carries; and the floor rule k_hands (hand(z) - hand(0)).
+  const Case c = Load("26_10", -1);
+  const RobotTargets robot = test::IcubLikeTargets();
+  const Demonstration d = Retarget(c.rec, c.roles, c.window, robot);  // default: pelvis
+  RetargetOptions floor;
+  floor.hands_frame = HandsFrame::kFloor;
+  const Demonstration f = Retarget(c.rec, c.roles, c.window, robot, floor);
+  const Eigen::Matrix3Xd hp = d.Trajectory("human_waist");
+  const Eigen::Matrix3Xd hh =
+      d.Trajectory(d.picking_hand == "left" ? "human_lhand" : "human_rhand");
+  const double kh = d.ratio.at("hands"), kw = d.ratio.at("waist");
+  ASSERT_GT(kh, kw + 0.05);  // the case where the two rules differ
+  const Vec3 l0 = robot.home_position.at("lhand");
+  double deepest_pelvis = 0.0, deepest_floor = 0.0;
+  for (int k = 0; k < d.samples(); ++k) {
+    for (int a : {0, 2}) {
+      const double rel = (hh(a, k) - hp(a, k)) - (hh(a, 0) - hp(a, 0));
+      const double expected = kh * rel + kw * (hp(a, k) - hp(a, 0));
+      EXPECT_NEAR(d.Trajectory("lhand")(a, k) - l0[a], expected, 1e-12) << k;
+      EXPECT_NEAR(f.Trajectory("lhand")(a, k) - l0[a], kh * (hh(a, k) - hh(a, 0)), 1e-12) << k;
+    }
+    deepest_pelvis = std::min(deepest_pelvis, d.Trajectory("lhand")(2, k) - l0.z());
+    deepest_floor = std::min(deepest_floor, f.Trajectory("lhand")(2, k) - l0.z());
+  }
+  // The pelvis drops in this lift, and its share is no longer over-scaled by k_hands.
+  EXPECT_LT(hp.row(2).minCoeff(), hp(2, 0) - 0.02);
+  EXPECT_GT(deepest_pelvis, deepest_floor);
 }
 
 TEST(Retarget, ScaledAndMovedRecordingGivesTheSameRobotTrajectory) {

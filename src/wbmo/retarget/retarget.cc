@@ -123,7 +123,14 @@ Demonstration Retarget(const mocap::Recording& input, const mocap::SkeletonRoles
   const Eigen::Matrix3Xd r_com = eq10(h_com, d.ratio["com"], robot.home_position.at("com"));
   // Hands: both follow the picking hand in X and Z, Y stays at home (Eqs. 11-12).
   const Eigen::Matrix3Xd& pick = window.picking_hand == "left" ? h_lhand : h_rhand;
-  Eigen::Matrix3Xd D = d.ratio["hands"] * (pick.colwise() - pick.col(0));
+  Eigen::Matrix3Xd D;
+  if (options.hands_frame == HandsFrame::kPelvis) {
+    const Eigen::Matrix3Xd rel = pick - h_waist;
+    D = d.ratio["hands"] * (rel.colwise() - rel.col(0)) +
+        d.ratio["waist"] * (h_waist.colwise() - h_waist.col(0));
+  } else {
+    D = d.ratio["hands"] * (pick.colwise() - pick.col(0));
+  }
   D.row(1).setZero();
   const Eigen::Matrix3Xd r_lhand = D.colwise() + robot.home_position.at("lhand");
   const Eigen::Matrix3Xd r_rhand = D.colwise() + robot.home_position.at("rhand");

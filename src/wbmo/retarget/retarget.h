@@ -24,8 +24,15 @@
 //   trunk  waist -> shoulder level        human: |pelvis point - midpoint of the shoulders|
 //
 // Hands (paper Eqs. 11-12, symmetry): the hand that goes lowest in the window is the
-// picking hand; with D(z) = p_pick(z) - p_pick(0), both robot hands follow
-//   y_r,hand(z) = y_r,hand(0) + k_hands (D_x(z), 0, D_z(z)):
+// picking hand. Eq. 10's text takes the hands "relative to a base link": the hand's motion
+// relative to the pelvis is scaled by the arm + trunk ratio, and the pelvis's own motion,
+// which the legs make, by the leg ratio (HandsFrame::kPelvis, the default):
+//   D(z) = k_hands (h(z) - h(0)) + k_waist (p(z) - p(0)),  h = p_pick - p_pelvis, p = p_pelvis;
+// with HandsFrame::kFloor (the earlier model, for the ablation) the floor-frame displacement
+// is scaled by k_hands alone, D(z) = k_hands (p_pick(z) - p_pick(0)), which over-scales the
+// part of the hand's drop that comes from the legs whenever k_hands > k_waist. Both robot
+// hands follow
+//   y_r,hand(z) = y_r,hand(0) + (D_x(z), 0, D_z(z)):
 // the same X and Z trajectories (the paper's hand ProMPs are X and Z), while Y stays at
 // the home value of each hand. Retargeting Y as well would make the robot's hands cross
 // in one-handed, cross-body reaches (the 13_29 bend-overs move the picking hand 0.9 m
@@ -53,8 +60,12 @@ struct RobotTargets {
   std::map<std::string, Vec3> home_position;   // m, world frame: waist, com, lhand, rhand
 };
 
+// What the hands' displacement is measured against (header comment).
+enum class HandsFrame { kPelvis, kFloor };
+
 struct RetargetOptions {
   int samples = 100;  // N phase samples z_k = k / (N - 1)
+  HandsFrame hands_frame = HandsFrame::kPelvis;
   // Quantity -> chains whose summed lengths give its ratio.
   std::map<std::string, std::vector<std::string>> quantity_chains = {
       {"waist", {"leg"}}, {"com", {"leg"}}, {"hands", {"arm", "trunk"}}};
