@@ -28,6 +28,7 @@ void RolloutLog::Allocate(int n_joints, int n_channels) {
   q_joint.setZero(n, n_joints);
   q_target.setZero(n, n_joints);
   tau.setZero(n, n_joints);
+  tau_limit.setZero(n, n_joints);
   reference.setZero(n, n_channels);
   achieved.setZero(n, n_channels);
   p_lhand.setZero(n, 3);
@@ -36,11 +37,15 @@ void RolloutLog::Allocate(int n_joints, int n_channels) {
   com.setZero(n, 3);
   p_box.setZero(n, 3);
   com_outside.setZero(n);
+  overshoot.setZero(n, 4);
+  air_time.setZero(n);
+  waist_tilt.setZero(n);
   contact.setZero(n);
   payload.setZero(n);
   qp_status.setZero(n);
   steps = 0;
   outcome = Outcome::kCompleted;
+  fall_cause = FallCause::kNone;
   reason.clear();
   grasp_step = -1;
   sim_seconds = 0.0;
@@ -77,6 +82,10 @@ Table LogTable(const RolloutLog& log) {
     for (int a = 0; a < 3; ++a) add(fmt::format("{}_{}", name, axes[a]), m->col(a));
   }
   add("com_outside", log.com_outside);
+  const char* sides[4] = {"front", "back", "left", "right"};
+  for (int i = 0; i < 4; ++i) add(fmt::format("overshoot_{}", sides[i]), log.overshoot.col(i));
+  add("air_time", log.air_time);
+  add("waist_tilt", log.waist_tilt);
   add("contact", log.contact.cast<double>());
   add("payload", log.payload.cast<double>());
   add("qp_status", log.qp_status.cast<double>());
@@ -85,6 +94,7 @@ Table LogTable(const RolloutLog& log) {
     add("q:" + log.joint_names[j], log.q_joint.col(i));
     add("q_target:" + log.joint_names[j], log.q_target.col(i));
     add("tau:" + log.joint_names[j], log.tau.col(i));
+    add("tau_limit:" + log.joint_names[j], log.tau_limit.col(i));
   }
   for (int i = 0; i < std::min(7, log.nq); ++i) add(fmt::format("base_{}", i), log.qpos.col(i));
 

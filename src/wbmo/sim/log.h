@@ -27,6 +27,15 @@ enum class Outcome : int {
 };
 const char* OutcomeName(Outcome outcome);
 
+// Which fall criterion fired (RolloutOptions::fall).
+enum class FallCause : int {
+  kNone = 0,
+  kHeight = 1,   // waist below min_waist_height
+  kSupport = 2,  // CoM beyond the support polygon by more than max_com_outside
+  kContact = 3,  // a body other than the soles on the floor, or a foot in the air too long
+  kPosture = 4,  // waist tilt beyond the optional posture limit max_waist_tilt
+};
+
 // Foot contact flags in RolloutLog::contact.
 inline constexpr std::uint8_t kLeftFootContact = 1;
 inline constexpr std::uint8_t kRightFootContact = 2;
@@ -52,22 +61,29 @@ struct RolloutLog {
   MatRM q_joint;    // measured actuated joint angles (joint_names order), rad
   MatRM q_target;   // servo targets = joint part of the controller's q_c at the tick, rad
   MatRM tau;        // actuator torque of each joint, mean over the tick's physics steps, N m
+  MatRM tau_limit;  // torque of MuJoCo's joint-limit constraints on each joint, same mean, N m
+                    // (robot::JointLimitTorques: load carried by a joint stop)
   MatRM reference;  // reference of each channel (channels order)
   MatRM achieved;   // measured value of each channel
   MatRM p_lhand;    // p_W of the left hand frame (3 columns)
   MatRM p_rhand;    // p_W of the right hand frame
   MatRM p_waist;    // p_W of the waist frame
-  MatRM com;        // p_W_com, whole-body centre of mass
   MatRM p_box;      // position of the box mocap body (for the video)
+  MatRM com;        // p_W_com, the task's centre of mass: the robot's, plus the box once
+                    // attached when RolloutOptions::payload_in_com (sim/rollout.h)
   Vec com_outside;  // signed distance of the CoM ground projection to the edge of the
                     // support polygon, m: > 0 outside, < 0 inside (sim::SupportDistance)
+  MatRM overshoot;  // 4 columns, SupportState::overshoot (front, back, left, right), m
+  Vec air_time;     // s, the longer time either foot has been off the floor
+  Vec waist_tilt;   // rad, angle between the waist frame's Z axis and world Z
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> contact;  // kLeftFootContact | kRightFoot...
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> payload;  // 1 once the box is attached
   Eigen::VectorXi qp_status;  // controller status bits per tick (0 = every level solved)
 
   // ---- outcome -------------------------------------------------------------------------
   Outcome outcome = Outcome::kCompleted;
-  std::string reason;         // empty when completed; else what fired, with numbers
+  FallCause fall_cause = FallCause::kNone;  // which criterion ended a kFell roll-out
+  std::string reason;                       // empty when completed; else what fired, with numbers
   int grasp_step = -1;        // first tick at which the grasp region held (payload attached)
   double sim_seconds = 0.0;   // simulated time of the task phase actually run, s
   double wall_seconds = 0.0;  // wall-clock time of the roll-out (settle included), s

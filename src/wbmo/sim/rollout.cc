@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
+#include "wbmo/control/tasks/com_task.h"
 
 namespace wbmo::sim {
 namespace {
@@ -79,6 +80,8 @@ struct Rollout::Impl {
     target.resize(nj);
     tau.resize(nj);
     tau_sum.resize(nj);
+    tau_limit.resize(nj);
+    tau_limit_sum.resize(nj);
     q_joint.resize(nj);
     home_joints.resize(nj);
     for (Eigen::Index i = 0; i < nj; ++i)
@@ -95,12 +98,19 @@ struct Rollout::Impl {
       (*out)[static_cast<Eigen::Index>(i)] = q[joints[i].qpos_adr];
   }
 
-  // Value of a channel's task axis from the kinematics in `d` (site poses and CoM current).
-  double ChannelValue(const Channel& ch, const robot::RobotData& d) const {
-    if (ch.task == "CoM") return robot::CenterOfMass(model, d)[ch.axis];
-    int site = frame_waist;
-    if (ch.task == "LeftHand") site = frame_lhand;
-    if (ch.task == "RightHand") site = frame_rhand;
+  // The task's CoM: the robot's, plus the box once attached (RolloutOptions::payload_in_com).
+  Vec3 TaskCom(const robot::RobotData& d) const {
+    if (load_mass <= 0.0) return robot::CenterOfMass(model, d);
+    const double* x = d.mj()->site_xpos;
+    const Vec3 mid = 0.5 * (Vec3(x + 3 * frame_lhand) + Vec3(x + 3 * frame_rhand));
+    return robot::CenterOfMassWithLoad(model, d, load_mass, mid);
+  }
+
+  // Value of a channel's task axis from the kinematics in `d` (site poses and CoM current):
+  // channel_site[c] >= 0 is the frame of a frame task, -1 the CoM.
+  double ChannelValue(Eigen::Index c, const Channel& ch, const robot::RobotData& d) const {
+    const int site = channel_site[static_cast<std::size_t>(c)];
+    if (site < 0) return TaskCom(d)[ch.axis];
     return d.mj()->site_xpos[3 * site + ch.axis];
   }
 
@@ -113,6 +123,10 @@ struct Rollout::Impl {
   Vec q_c, q_next, dq;
   Vec target_prev, target_next, target, tau, tau_sum, q_joint, home_joints;
   int frame_waist = -1, frame_lhand = -1, frame_rhand = -1;
+  std::vector<int> channel_site;  // per channel: frame site, or -1 for a CoM task
+  std::vector<int> com_tasks;     // controller task indices of the CoM tasks
+  double load_mass = 0.0;         // box mass counted in the task's CoM now
+  Vec tau_limit, tau_limit_sum;
   // Per channel: value at q_c(0) and ProMP y(0); per trajectory: y, dy/dz.
   Vec y0, y_start, y, dy;
   int warnings[mjNWARNING] = {};
@@ -141,10 +155,13 @@ Rollout::Rollout(const robot::RobotModel& model, const control::ControllerConfig
   planned_steps_ = static_cast<int>(
       std::lround((options_.duration + options_.hold_time) / options_.control_period));
   for (const Channel& ch : channels_) {
-    if (ch.task != "Waist" && ch.task != "CoM" && ch.task != "LeftHand" && ch.task != "RightHand")
+    if (ch.axis < 0 || ch.axis > 2) throw Error(fmt::format("channel {}: bad axis", ch.Name()));
+    const auto it = std::find_if(controller.tasks.begin(), controller.tasks.end(),
+                                 [&](const control::TaskConfig& t) { return t.name == ch.task; });
+    if (it == controller.tasks.end() ||
+        (it->type != control::TaskType::kFrame && it->type != control::TaskType::kCom))
       throw Error(fmt::format("channel {}: task {} has no Cartesian position reference", ch.Name(),
                               ch.task));
-    if (ch.axis < 0 || ch.axis > 2) throw Error(fmt::format("channel {}: bad axis", ch.Name()));
   }
   if (std::abs(controller.control_period - options_.control_period) > 1e-12)
     throw Error(fmt::format("the controller's period {} s differs from the roll-out's {} s",
@@ -156,6 +173,14 @@ Rollout::Rollout(const robot::RobotModel& model, const control::ControllerConfig
   for (const Channel& ch : channels_) {
     const std::string row(1, kAxisNames[ch.axis]);
     impl_->handles.push_back(impl_->controller->Reference(ch.task, row));
+    const control::TaskConfig& t =
+        *std::find_if(controller.tasks.begin(), controller.tasks.end(),
+                      [&](const control::TaskConfig& c) { return c.name == ch.task; });
+    impl_->channel_site.push_back(t.type == control::TaskType::kCom ? -1 : model.FrameId(t.frame));
+  }
+  for (int i = 0; i < impl_->controller->num_tasks(); ++i) {
+    if (dynamic_cast<const control::ComTask*>(&impl_->controller->task(i)))
+      impl_->com_tasks.push_back(i);
   }
   const auto nc = static_cast<Eigen::Index>(channels_.size());
   impl_->y0.resize(nc);
@@ -216,6 +241,7 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
   robot::ResetToHome(model, &I.data);
   mju_zero(d->xfrc_applied, 6 * m->nbody);
   I.payload.Reset(d);
+  I.load_mass = 0.0;
   mj_forward(m, d);
   for (int i = 0; i < mjNWARNING; ++i) I.warnings[i] = d->warning[i].number;
 
@@ -260,7 +286,7 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
     I.q_c[joints[static_cast<std::size_t>(i)].qpos_adr] = I.home_joints[i];
   robot::ForwardKinematics(model, &I.kin, I.q_c);
   for (Eigen::Index c = 0; c < nc; ++c)
-    I.y0[c] = I.ChannelValue(channels_[static_cast<std::size_t>(c)], I.kin);
+    I.y0[c] = I.ChannelValue(c, channels_[static_cast<std::size_t>(c)], I.kin);
   if (nc > 0) {
     promp->Evaluate(0.0, w, I.y, I.dy);
     for (Eigen::Index c = 0; c < nc; ++c)
@@ -279,7 +305,7 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
     const Vec3 p_l(d->site_xpos + 3 * I.frame_lhand);
     const Vec3 p_r(d->site_xpos + 3 * I.frame_rhand);
     const Vec3 p_w(d->site_xpos + 3 * I.frame_waist);
-    const Vec3 com = robot::CenterOfMass(model, I.data);
+    const Vec3 com = I.TaskCom(I.data);
     // A foot off the floor for less than the fall criterion's air time still counts as
     // support, so a momentary lift does not make the polygon jump.
     std::uint8_t recent = 0;
@@ -291,36 +317,52 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
     for (int f = 0; f < 2; ++f) {
       if (sup.feet & (f == 0 ? kLeftFootContact : kRightFootContact)) last_contact[f] = t;
     }
-    // Fall criteria (RolloutOptions::fall).
+    const double air = std::max(t - last_contact[0], t - last_contact[1]);
+    // Fall criteria (RolloutOptions::fall), then the optional posture limit.
     const double tilt = std::acos(std::clamp(d->site_xmat[9 * I.frame_waist + 8], -1.0, 1.0));
     std::string fall;
+    FallCause cause = FallCause::kNone;
     if (p_w.z() < o.fall.min_waist_height) {
+      cause = FallCause::kHeight;
       fall = fmt::format("waist height {:.3f} m < {:.3f} m", p_w.z(), o.fall.min_waist_height);
-    } else if (tilt > o.fall.max_waist_tilt) {
-      fall = fmt::format("waist tilt {:.1f} deg > {:.1f} deg", tilt * 180 / M_PI,
-                         o.fall.max_waist_tilt * 180 / M_PI);
     } else if (sup.com_outside > o.fall.max_com_outside) {
+      cause = std::isinf(sup.com_outside) ? FallCause::kContact : FallCause::kSupport;
       fall = std::isinf(sup.com_outside)
                  ? std::string("no foot touches the floor")
                  : fmt::format("CoM {:.3f} m outside the support polygon (> {:.3f} m)",
                                sup.com_outside, o.fall.max_com_outside);
     } else if (o.fall.no_other_contact && sup.other_body >= 0) {
+      cause = FallCause::kContact;
       fall = fmt::format("body {} touches the floor", mj_id2name(m, mjOBJ_BODY, sup.other_body));
-    } else {
-      for (int f = 0; f < 2 && fall.empty(); ++f) {
-        if (t - last_contact[f] > o.fall.max_foot_air_time)
-          fall =
-              fmt::format("{} foot off the floor for {:.3f} s (> {:.3f} s)",
-                          f == 0 ? "left" : "right", t - last_contact[f], o.fall.max_foot_air_time);
-      }
+    } else if (air > o.fall.max_foot_air_time) {
+      cause = FallCause::kContact;
+      const int f = t - last_contact[0] >= t - last_contact[1] ? 0 : 1;
+      fall = fmt::format("{} foot off the floor for {:.3f} s (> {:.3f} s)",
+                         f == 0 ? "left" : "right", air, o.fall.max_foot_air_time);
+    } else if (o.fall.max_waist_tilt > 0.0 && tilt > o.fall.max_waist_tilt) {
+      cause = FallCause::kPosture;
+      fall = fmt::format("waist tilt {:.1f} deg > {:.1f} deg (posture limit)", tilt * 180 / M_PI,
+                         o.fall.max_waist_tilt * 180 / M_PI);
     }
-    if (!fall.empty())
+    if (!fall.empty()) {
+      log->fall_cause = cause;
       return finish(Outcome::kFell, fmt::format("fell at t = {:.3f} s: {}", t, fall), k);
+    }
 
-    // Grasp (Eqs. 15-16): attach the box the first time both hands are in the region.
+    // Grasp (Eqs. 15-16): attach the box the first time both hands are in the region; from
+    // then on the box is part of the task's CoM (payload_in_com).
     if (log->grasp_step < 0 && GraspViolation(o.grasp, p_l, p_r) < 0.0) {
       log->grasp_step = k;
-      if (o.payload_enabled) I.payload.Attach(d);
+      if (o.payload_enabled) {
+        I.payload.Attach(d);
+        if (o.payload_in_com) {
+          I.load_mass = o.payload_mass;
+          for (int i : I.com_tasks) {
+            static_cast<control::ComTask&>(I.controller->task(i))
+                .SetCarriedLoad(o.payload_mass, I.frame_lhand, I.frame_rhand);
+          }
+        }
+      }
     }
 
     // 2. References of the channels at t_k.
@@ -338,7 +380,7 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
             I.dy[ch.trajectory] * dz_dt - (o.blend_time > 0 ? db / o.blend_time : 0.0) * offset;
         I.controller->SetReference(I.handles[static_cast<std::size_t>(c)], r, dr);
         log->reference(k, c) = r;
-        log->achieved(k, c) = I.ChannelValue(ch, I.data);
+        log->achieved(k, c) = I.ChannelValue(c, ch, I.data);
       }
     }
 
@@ -366,10 +408,13 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
     log->p_lhand.row(k) = p_l.transpose();
     log->p_rhand.row(k) = p_r.transpose();
     log->p_waist.row(k) = p_w.transpose();
-    log->com.row(k) = com.transpose();
+    log->com.row(k) = I.TaskCom(I.data).transpose();
     if (model.payload_mocap() >= 0)
       log->p_box.row(k) = Vec3(d->mocap_pos + 3 * model.payload_mocap()).transpose();
     log->com_outside[k] = sup.com_outside;
+    for (int i = 0; i < 4; ++i) log->overshoot(k, i) = sup.overshoot[static_cast<std::size_t>(i)];
+    log->air_time[k] = air;
+    log->waist_tilt[k] = tilt;
     log->contact[k] = sup.feet;
     log->payload[k] = I.payload.attached() ? 1 : 0;
     log->qp_status[k] = status;
@@ -379,6 +424,7 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
     mj_integratePos(m, I.q_next.data(), I.dq.data(), Tc);
     I.JointsOf(I.q_next, &I.target_next);
     I.tau_sum.setZero();
+    I.tau_limit_sum.setZero();
     for (int j = 0; j < substeps_; ++j) {
       if (j > 0) mj_step1(m, d);
       I.target = I.target_prev + ((j + 1) * inv_n) * (I.target_next - I.target_prev);
@@ -392,8 +438,11 @@ void Rollout::Run(const promp::ProMP* promp, const Eigen::Ref<const Vec>& w, Rol
             k);
       robot::JointTorques(model, I.data, I.tau);
       I.tau_sum += I.tau;
+      robot::JointLimitTorques(model, I.data, I.tau_limit);
+      I.tau_limit_sum += I.tau_limit;
     }
     log->tau.row(k) = (I.tau_sum * inv_n).transpose();
+    log->tau_limit.row(k) = (I.tau_limit_sum * inv_n).transpose();
     I.q_c = I.q_next;
     log->steps = k + 1;
   }

@@ -34,7 +34,7 @@
 // naming the time and what fired; the log keeps the complete ticks before it.
 //
 // Why 200 Hz: one controller step (two QP levels, 34 unknowns) costs about as much as a few
-// physics steps; at 200 Hz (5 physics steps per tick) a roll-out costs ~1.4x bare stepping
+// physics steps; at 200 Hz (5 physics steps per tick) a roll-out costs ~1.1x bare stepping
 // (bench/rollout_bench.cc), at 100 Hz the tracking lags enough to change verdicts, and 500 Hz
 // or 1 kHz would cost 2-4x. The period is the controller config's control_period.
 //
@@ -65,13 +65,17 @@
 
 namespace wbmo::sim {
 
-// When the robot is no longer standing (any criterion ends the roll-out as kFell).
+// When the robot is no longer standing (any criterion ends the roll-out as kFell). A fall is
+// what falling is physically: the base sinking to the floor, a body other than the soles on
+// the floor, a foot in the air, or the CoM far outside the support polygon. The waist tilt is
+// a posture, not a fall; it is an optional posture limit (off unless max_waist_tilt > 0).
 struct FallCriteria {
   double min_waist_height = 0.25;   // m, waist frame Z
-  double max_waist_tilt = 0.7854;   // rad, angle between the waist Z axis and world Z
   double max_com_outside = 0.05;    // m, CoM projection outside the support polygon
   double max_foot_air_time = 0.10;  // s, a foot without floor contact (double support task)
   bool no_other_contact = true;     // a body other than the feet touching the floor = fall
+  double max_waist_tilt = 0.0;      // rad, posture limit on the angle between the waist Z
+                                    // axis and world Z; 0 = no limit
 };
 
 struct RolloutOptions {
@@ -85,11 +89,17 @@ struct RolloutOptions {
   FallCriteria fall;
   double max_joint_speed = 50.0;  // rad/s (and m/s for the base): beyond = diverged
   bool payload_enabled = true;    // false: grasp is detected but no weight is applied (tests)
+  // The box in the balance: once attached, the box (a point mass at the hands' midpoint, where
+  // its weight acts) is part of the CoM that the controller's CoM tasks track, the CoM
+  // channels measure and the support checks judge (RolloutLog::com). false: the robot's CoM.
+  bool payload_in_com = true;
 };
 
-// One task axis driven by one ProMP trajectory.
+// One task axis driven by one ProMP trajectory. The task is any controller task of type
+// frame or com controlling that axis; what the channel measures follows from the task's
+// config (its frame's position, or the task's CoM), not from its name.
 struct Channel {
-  std::string task;          // controller task name: Waist, CoM, LeftHand, RightHand
+  std::string task;          // controller task name, e.g. Waist, CoM, LeftHand
   int axis = 0;              // 0 = X, 1 = Y, 2 = Z (world)
   int trajectory = 0;        // index into the ProMP's trajectories
   std::string Name() const;  // "Waist.z"

@@ -116,6 +116,19 @@ SupportState SupportMonitor::Measure(const mjData* d, const Vec3& p_W_com,
     }
   }
   s.hull_points = n;
+  if (n == 0) {
+    s.overshoot.fill(std::numeric_limits<double>::infinity());
+  } else {
+    double x_max = points_[0].x(), x_min = x_max, y_max = points_[0].y(), y_min = y_max;
+    for (int i = 1; i < n; ++i) {
+      x_max = std::max(x_max, points_[i].x());
+      x_min = std::min(x_min, points_[i].x());
+      y_max = std::max(y_max, points_[i].y());
+      y_min = std::min(y_min, points_[i].y());
+    }
+    s.overshoot = {p_W_com.x() - x_max, x_min - p_W_com.x(), p_W_com.y() - y_max,
+                   y_min - p_W_com.y()};
+  }
   s.com_outside = SignedDistanceToHull(points_.data(), n, p_W_com.head<2>());
   return s;
 }

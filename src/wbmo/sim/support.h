@@ -34,7 +34,15 @@ struct SupportState {
   int n_points = 0;          // foot-floor contact points
   int hull_points = 0;       // points the polygon was built from
   double com_outside = 0.0;  // SignedDistanceToHull of the CoM projection, m (inf if none)
+  // Directional overshoot of the CoM projection beyond the polygon, m, in the world axes:
+  // front = c_x - max_p p_x, back = min_p p_x - c_x, left = c_y - max_p p_y, right = min_p
+  // p_y - c_y over the polygon's points p (> 0: the CoM is beyond the polygon's extent on
+  // that side; inside the polygon all four are < 0). +inf when no point supports.
+  std::array<double, 4> overshoot = {0.0, 0.0, 0.0, 0.0};  // SupportSide order
 };
+
+// The four sides of SupportState::overshoot.
+enum SupportSide { kFront = 0, kBack = 1, kLeft = 2, kRight = 3 };
 
 // Reads foot/floor contacts of one mjData. The floor is any geom of the world body; a foot
 // is the body carrying the left_foot / right_foot frame site; its soles are its colliding
