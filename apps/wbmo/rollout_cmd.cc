@@ -80,14 +80,36 @@ Vec ReadWeights(const std::string& file, const task::LiftBoxTask& t) {
   return x;
 }
 
+// The largest joint-limit constraint torque of a roll-out (|N m|) and its joint and time.
+struct LimitLoad {
+  double torque = 0.0;
+  std::string joint;
+  double time = 0.0;
+};
+LimitLoad LargestLimitTorque(const sim::RolloutLog& log) {
+  LimitLoad out;
+  for (int k = 0; k < log.steps; ++k) {
+    for (Eigen::Index j = 0; j < log.tau_limit.cols(); ++j) {
+      if (std::abs(log.tau_limit(k, j)) > std::abs(out.torque)) {
+        out.torque = log.tau_limit(k, j);
+        out.joint = log.joint_names[static_cast<std::size_t>(j)];
+        out.time = log.time[k];
+      }
+    }
+  }
+  return out;
+}
+
 nlohmann::json EvaluationJson(const std::string& set, const task::Evaluation& e,
-                              const task::LiftBoxTask& t, const Vec& x) {
+                              const task::LiftBoxTask& t, const Vec& x,
+                              const sim::RolloutLog& log) {
   nlohmann::json weights = nlohmann::json::object();
   for (int i = 0; i < t.dimension(); ++i)
     weights[t.variable_names()[static_cast<std::size_t>(i)]] = x[i];
   nlohmann::json margins = nlohmann::json::object();
-  for (int i = 0; i < task::kNumMargins; ++i)
-    margins[task::MarginNames()[static_cast<std::size_t>(i)]] = e.margins[i];
+  for (std::size_t i = 0; i < e.margin_names.size(); ++i)
+    margins[e.margin_names[i]] = e.margins[static_cast<Eigen::Index>(i)];
+  const LimitLoad limit = LargestLimitTorque(log);
   return {{"set", set},
           {"cost", e.cost},
           {"feasible", e.feasible},
@@ -99,6 +121,8 @@ nlohmann::json EvaluationJson(const std::string& set, const task::Evaluation& e,
           {"grasp_step", e.grasp_step},
           {"sim_seconds", e.sim_seconds},
           {"wall_seconds", e.wall_seconds},
+          {"max_limit_torque",
+           {{"torque", limit.torque}, {"joint", limit.joint}, {"time", limit.time}}},
           {"weights", weights}};
 }
 
@@ -106,10 +130,19 @@ void PrintEvaluation(const std::string& set, const task::Evaluation& e,
                      const sim::RolloutLog& log) {
   std::cout << fmt::format("set {}: {}\n", set, e.feasible ? "FEASIBLE" : "INFEASIBLE");
   std::cout << fmt::format("  cost F (Eq. 13)  {:.4f}\n", e.cost);
-  for (int i = 0; i < task::kNumMargins; ++i)
-    std::cout << fmt::format("  margin {:<8}  {:+.4f}{}\n",
-                             task::MarginNames()[static_cast<std::size_t>(i)], e.margins[i],
-                             e.margins[i] > 0 ? "  VIOLATED" : "");
+  for (std::size_t i = 0; i < e.margin_names.size(); ++i) {
+    const double g = e.margins[static_cast<Eigen::Index>(i)];
+    std::cout << fmt::format("  margin {:<8}  {:+.4f}{}\n", e.margin_names[i], g,
+                             g > 0 ? "  VIOLATED" : "");
+  }
+  const LimitLoad limit = LargestLimitTorque(log);
+  if (limit.joint.empty()) {
+    std::cout << "  joint-limit constraint torque: none (no joint on its stop)\n";
+  } else {
+    std::cout << fmt::format(
+        "  largest joint-limit constraint torque {:+.3f} N m ({}, t = {:.3f} s)\n", limit.torque,
+        limit.joint, limit.time);
+  }
   const double grasp_t = e.grasp_step >= 0 ? log.time[e.grasp_step] : -1.0;
   std::cout << fmt::format("  outcome {}, {} of {} control ticks, grasp {}\n",
                            sim::OutcomeName(e.outcome), e.steps, e.planned_steps,
@@ -125,9 +158,9 @@ Table LogWithVerdict(const std::string& set, const task::Evaluation& e,
   t.SetMeta("set", set);
   t.SetMeta("cost", fmt::format("{:.6g}", e.cost));
   t.SetMeta("feasible", e.feasible ? "true" : "false");
-  for (int i = 0; i < task::kNumMargins; ++i)
-    t.SetMeta("margin_" + task::MarginNames()[static_cast<std::size_t>(i)],
-              fmt::format("{:.6g}", e.margins[i]));
+  for (std::size_t i = 0; i < e.margin_names.size(); ++i)
+    t.SetMeta("margin_" + e.margin_names[i],
+              fmt::format("{:.6g}", e.margins[static_cast<Eigen::Index>(i)]));
   if (!e.reason.empty()) t.SetMeta("reason", e.reason);
   return t;
 }
@@ -136,18 +169,21 @@ void RunAllSets(const task::LiftBoxTask& t, bool json) {
   task::LiftBoxWorker worker(&t);
   nlohmann::json all = nlohmann::json::array();
   if (!json) {
-    std::cout << fmt::format("{:<7} {:>10} {:>10} {:>8} {:>8} {:>8} {:>6}  {}\n", "set", "verdict",
-                             "F", "stand", "grasp", "return", "qp", "why");
+    std::cout << fmt::format("{:<7} {:>10} {:>9}", "set", "verdict", "F");
+    for (const auto& name : t.margin_names()) std::cout << fmt::format(" {:>8}", name);
+    std::cout << fmt::format(" {:>9}  {}\n", "limit Nm", "why");
   }
   for (const auto& set : t.sets()) {
     const Vec x = t.StartPoint(set.name);
     const task::Evaluation e = worker.Evaluate(set, x);
-    all.push_back(EvaluationJson(set.name, e, t, x));
+    all.push_back(EvaluationJson(set.name, e, t, x, worker.log()));
     if (!json) {
-      std::cout << fmt::format(
-          "{:<7} {:>10} {:>10.3f} {:>+8.4f} {:>+8.4f} {:>+8.4f} {:>+6.2f}  {}\n", set.name,
-          e.feasible ? "feasible" : "INFEASIBLE", e.cost, e.margins[0], e.margins[1], e.margins[2],
-          e.margins[3], e.feasible ? "" : e.reason);
+      std::cout << fmt::format("{:<7} {:>10} {:>9.3f}", set.name,
+                               e.feasible ? "feasible" : "INFEASIBLE", e.cost);
+      for (Eigen::Index i = 0; i < e.margins.size(); ++i)
+        std::cout << fmt::format(" {:>+8.4f}", e.margins[i]);
+      std::cout << fmt::format(" {:>+9.3f}  {}\n", LargestLimitTorque(worker.log()).torque,
+                               e.feasible ? "" : e.reason);
     }
   }
   if (json) PrintJson({{"sets", all}});
@@ -171,7 +207,7 @@ void Run(const RolloutOptions& o) {
   if (log_file.empty() && !o.plot.empty()) log_file = o.plot + ".csv";
   if (!log_file.empty()) WriteCsv(log_file, LogWithVerdict(set.name, e, log));
   if (!o.plot.empty()) RunPlotScript("rollout.py", {log_file, o.plot, set.name});
-  nlohmann::json out = EvaluationJson(set.name, e, *t, x);
+  nlohmann::json out = EvaluationJson(set.name, e, *t, x, log);
   if (!o.video.empty()) {
     const sim::VideoResult v = sim::WriteRolloutVideo(t->model(), log, o.video);
     out["video"] = {{"file", o.video},

@@ -40,7 +40,10 @@ TEST(RolloutCli, JsonHasTheDocumentedKeys) {
        {"set", "cost", "feasible", "margins", "reason", "steps", "sim_seconds", "wall_seconds"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["set"], "all");
-  for (const char* m : {"stand", "grasp", "return", "qp"}) EXPECT_TRUE(j["margins"].contains(m));
+  for (const char* m :
+       {"front", "back", "left", "right", "height", "contact", "grasp", "return", "qp"})
+    EXPECT_TRUE(j["margins"].contains(m)) << m;
+  EXPECT_TRUE(j.contains("max_limit_torque"));
   EXPECT_GT(j["cost"].get<double>(), 0.0);
   EXPECT_GT(j["steps"].get<int>(), 0);
   // Feasible iff every margin <= 0, and an infeasible result says why.

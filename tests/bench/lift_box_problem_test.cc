@@ -41,7 +41,8 @@ TEST(LiftBoxProblem, TenVariablesBoundsAndNamedMargins) {
     EXPECT_EQ(p.lower()[5 + i], -0.5);
     EXPECT_EQ(p.upper()[5 + i], 0.5);
   }
-  EXPECT_EQ(p.constraint_names(), (std::vector<std::string>{"stand", "grasp", "return", "qp"}));
+  EXPECT_EQ(p.constraint_names(), Task()->margin_names());
+  EXPECT_EQ(p.constraint_names().size(), 9u);
   EXPECT_THROW(LiftBoxProblem(Task(), "no_such_set"), Error);
 }
 
@@ -51,8 +52,9 @@ TEST(LiftBoxProblem, EvaluateIsTheTasksRollOutAndDeterministic) {
   const optim::Evaluation a = p.Evaluate(x0);
   const task::Evaluation t = Task()->Evaluate("r_all", x0);
   EXPECT_EQ(a.f, t.cost);
-  ASSERT_EQ(a.g.size(), 4);
-  for (int j = 0; j < 4; ++j) EXPECT_EQ(a.g[j], t.margins[j]) << j;
+  ASSERT_EQ(a.g.size(), static_cast<Eigen::Index>(Task()->margin_names().size()));
+  ASSERT_EQ(a.g.size(), t.margins.size());
+  for (Eigen::Index j = 0; j < a.g.size(); ++j) EXPECT_EQ(a.g[j], t.margins[j]) << j;
   EXPECT_EQ(optim::IsFeasible(a), t.feasible);
   EXPECT_GT(a.f, 0.0);
   // The same x again, after another x: bit-identical (work memory is reset per roll-out).
@@ -78,7 +80,7 @@ TEST(LiftBoxSource, SetsStartPointsAndFingerprint) {
   const std::string fp = source.Fingerprint();
   EXPECT_THAT(fp, ::testing::HasSubstr("robot icub.xml"));
   EXPECT_THAT(fp, ::testing::HasSubstr("manifest "));
-  EXPECT_THAT(fp, ::testing::HasSubstr("demo ../cmu/13_29.bvh"));
+  EXPECT_THAT(fp, ::testing::HasSubstr("demo ../cmu/115/115_06.bvh"));
   EXPECT_THAT(fp, ::testing::Not(::testing::HasSubstr("optimization")));
   EXPECT_EQ(fp, source.Fingerprint());
   EXPECT_TRUE(source.Versions().contains("mujoco"));
@@ -138,7 +140,7 @@ TEST(LiftBoxCampaign, TinyCampaignOnTheRealTask) {
   for (const auto& u : results.at("units")) {
     EXPECT_LE(u.at("evaluations").get<int>(), 5);
     EXPECT_EQ(u.at("best_weights").size(), 10u);
-    EXPECT_EQ(u.at("best_margins").size(), 4u);
+    EXPECT_EQ(u.at("best_margins").size(), Task()->margin_names().size());
     EXPECT_TRUE(u.at("versions").contains("mujoco"));
     if (!u.at("feasible_start").get<bool>() && u.at("algorithm") == "ccmaes") {
       EXPECT_EQ(u.at("status"), "infeasible_start");

@@ -110,13 +110,11 @@ TEST(LiftBoxConfig, BadMappingsAreErrorsNamingTheKey) {
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["trajectories"]["com_x"][0] = "CoM.w"; }),
               HasSubstr("trajectories.com_x: 'CoM.w' is not a task axis"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["trajectories"]["com_x"][0] = "Elbow.x"; }),
-              HasSubstr("'Elbow.x' is not a task axis"));
+              HasSubstr("the controller has no Elbow task controlling axis x"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["trajectories"]["com_x"][0] = "Waist.z"; }),
               HasSubstr("task axis 'Waist.z' is driven twice"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["variables"][1]["trajectory"] = "elbow"; }),
               HasSubstr("variables[1].trajectory: 'elbow' is not one of the trajectories"));
-  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["cost"]["weights"]["hipz"] = 5; }),
-              HasSubstr("cost.weights.hipz: unknown joint group"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"] = 3; }),
               HasSubstr("controller: expected a mapping"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"]["tasks"]["CoM"]["gian"] = 1; }),
@@ -167,6 +165,21 @@ TEST(LiftBoxConfig, VariantMayOnlyOverrideTheCampaign) {
 
 TEST(LiftBoxConfig, MissingFileIsAnError) {
   EXPECT_THROW(LoadLiftBoxConfig("/nonexistent/lift_box.yaml"), Error);
+}
+
+TEST(LiftBoxConfig, CostGroupsAreTheRobotsGroups) {
+  // Group names come from robot.yaml (a robot with other names works): an unknown one is an
+  // error at the cost.weights key that lists the robot's groups.
+  LiftBoxConfig c = LoadEdited([](YAML::Node& r) { r["cost"]["weights"]["hipz"] = 5; });
+  const robot::RobotModel model = robot::RobotModel::Load(c.robot);
+  try {
+    JointWeights(c, model);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cost.weights"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown joint group 'hipz'"));
+    EXPECT_THAT(e.what(), HasSubstr("knees"));
+  }
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ TEST(LiftBoxTask, ExposesWhatAnOptimizerNeeds) {
   EXPECT_EQ(t.upper().tail(5), Vec::Constant(5, 0.5));
   EXPECT_EQ(t.variable_names().front(), "waist_z[0]");
   EXPECT_EQ(t.variable_names().back(), "com_x[4]");
-  EXPECT_EQ(t.margin_names(), (std::vector<std::string>{"stand", "grasp", "return", "qp"}));
+  EXPECT_EQ(t.margin_names(), (std::vector<std::string>{"front", "back", "left", "right", "height",
+                                                        "contact", "grasp", "return", "qp"}));
   const Vec x0 = t.StartPoint("synthetic");
   EXPECT_DOUBLE_EQ(x0[2], 0.46);
   EXPECT_DOUBLE_EQ(x0[5], -0.028);
@@ -71,8 +72,11 @@ TEST(LiftBoxTask, ReachableSyntheticLiftCompletesTheTask) {
   EXPECT_GE(e.grasp_step, 0);  // grasp reached, payload attached
   EXPECT_EQ(worker.log().payload[e.steps - 1], 1);
   EXPECT_LT(e.margin("grasp"), 0.0);
-  EXPECT_LT(e.margin("return"), 0.0);  // hands back above 0.40
-  EXPECT_LT(e.margin("stand"), 0.0);   // CoM inside the support polygon all along
+  EXPECT_LT(e.margin("return"), 0.0);                          // hands back above 0.40
+  for (const char* side : {"front", "back", "left", "right"})  // CoM inside the polygon
+    EXPECT_LT(e.margin(side), 0.0) << side;
+  EXPECT_LT(e.margin("height"), 0.0);
+  EXPECT_LT(e.margin("contact"), 0.0);
   EXPECT_EQ(e.margin("qp"), -1.0);
   EXPECT_GT(e.cost, 0.0);
   EXPECT_EQ(e.reason, "");
@@ -84,7 +88,11 @@ TEST(LiftBoxTask, WaistFarTooLowIsAFall) {
   LiftBoxWorker worker(Synthetic());
   const Evaluation e = worker.Evaluate("synthetic", x);
   EXPECT_FALSE(e.feasible);
-  EXPECT_GT(e.margin("stand"), 0.0);
+  // The fall is charged to the standing margin of its cause (height, or the side it fell to).
+  double worst = -1.0;
+  for (const char* m : {"front", "back", "left", "right", "height", "contact"})
+    worst = std::max(worst, e.margin(m));
+  EXPECT_GT(worst, 0.0) << e.reason;
   EXPECT_EQ(e.outcome, sim::Outcome::kFell);
   EXPECT_THAT(e.reason, HasSubstr("fell at t ="));
   EXPECT_LT(e.steps, e.planned_steps);
@@ -96,7 +104,8 @@ TEST(LiftBoxTask, CoMFarForwardIsAFall) {
   LiftBoxWorker worker(Synthetic());
   const Evaluation e = worker.Evaluate("synthetic", x);
   EXPECT_FALSE(e.feasible);
-  EXPECT_GT(e.margin("stand"), 0.0);
+  EXPECT_GT(e.margin("front"), 0.0);  // a fall forwards is charged to the front margin
+  EXPECT_LT(e.margin("back"), 0.0);
   EXPECT_EQ(e.outcome, sim::Outcome::kFell);
   EXPECT_THAT(e.reason, HasSubstr("fell at t ="));
   // A fall is padded: it costs more than the complete roll-out.
@@ -130,6 +139,33 @@ TEST(LiftBoxTask, PayloadRaisesShoulderAndHipTorquesAfterTheGrasp) {
         << group;
   }
   EXPECT_GT(a.cost, b.cost);
+}
+
+TEST(LiftBoxTask, AfterTheGraspTheTasksCoMIncludesTheBox) {
+  // The box in the balance: from the grasp on, the CoM that the task tracks and the support
+  // margins judge is the mass-weighted sum of the robot's CoM and the box at the hands.
+  const auto& t = *Synthetic();
+  LiftBoxWorker worker(Synthetic());
+  const Evaluation e = worker.Evaluate("synthetic", t.StartPoint("synthetic"));
+  ASSERT_GE(e.grasp_step, 0);
+  const sim::RolloutLog& log = worker.log();
+  robot::RobotData d(t.model());
+  const double M = t.model().Mass(), m = t.config().rollout.payload_mass;
+  ASSERT_GT(m, 0.0);
+  for (int k : {e.grasp_step / 2, e.grasp_step + 1, e.steps - 1}) {
+    const Eigen::VectorXd q = log.qpos.row(k).transpose();
+    robot::ForwardKinematics(t.model(), &d, q);
+    const Vec3 robot_com = robot::CenterOfMass(t.model(), d);
+    const Vec3 got = log.com.row(k).transpose();
+    if (k < e.grasp_step) {
+      EXPECT_LT((got - robot_com).norm(), 1e-12) << k;
+      continue;
+    }
+    const Vec3 hands = 0.5 * (log.p_lhand.row(k) + log.p_rhand.row(k)).transpose();
+    const Vec3 expected = (M * robot_com + m * hands) / (M + m);
+    EXPECT_LT((got - expected).norm(), 1e-12) << k;
+    EXPECT_GT((got - robot_com).norm(), 1e-3) << k;  // the box moves it by millimetres
+  }
 }
 
 TEST(LiftBoxTask, SameWeightsGiveBitIdenticalResults) {

@@ -31,35 +31,52 @@ sim::RolloutLog SyntheticLog(int n, double x_low, double z_low, double z_high) {
     log.p_rhand.row(k) << x, -0.1, z;
     log.com_outside[k] = -0.03 + 0.01 * down;  // closest to the edge at the bottom: -0.02
     log.tau.row(k) << 1.0, 2.0;
+    log.p_waist.row(k) << 0.0, 0.0, 0.45 - 0.1 * down;
+    log.overshoot.row(k) << -0.05, -0.05, -0.1, -0.1;
     log.time[k] = k * log.control_period;
   }
   return log;
 }
 
-const MarginOptions kOptions{};  // the paper's thresholds: 0.15, 0.30, 0.40
+// The paper's thresholds (0.15, 0.30, 0.40) with the earlier single standing margin: margins
+// [stand, grasp, return, qp].
+MarginOptions CombinedOptions() {
+  MarginOptions o;
+  o.directional = false;
+  return o;
+}
+const MarginOptions kOptions = CombinedOptions();
+
+// The directional form (the default): [front, back, left, right, height, contact, grasp,
+// return, qp]. A CoM at (cx, cy) over a polygon spanning x in [-0.05, 0.08], y in [-0.1, 0.1].
+void SetSupport(sim::RolloutLog* log, int k, double cx, double cy) {
+  log->overshoot.row(k) << cx - 0.08, -0.05 - cx, cy - 0.1, -0.1 - cy;
+  log->com(k, 0) = cx;
+  log->com(k, 1) = cy;
+}
 
 TEST(EffortCost, IsEquation13) {
   sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
   const Vec v = (Vec(2) << 5.0, 0.1).finished();
   // Per tick: ((5 * 1 / 10)^2 + (0.1 * 2 / 10)^2) / 2 = (0.25 + 0.0004) / 2.
-  EXPECT_NEAR(EffortCost(log, v), 5 * (0.25 + 0.0004) / 2, 1e-15);
+  EXPECT_NEAR(EffortCost(log, v, false), 5 * (0.25 + 0.0004) / 2, 1e-15);
 }
 
 TEST(EffortCost, PadsACutRollOutWithTorquesAtTheLimits) {
   sim::RolloutLog log = SyntheticLog(10, 0.2, 0.2, 0.5);
   const Vec v = (Vec(2) << 5.0, 0.1).finished();
-  const double full = EffortCost(log, v);
+  const double full = EffortCost(log, v, false);
   log.steps = 4;
   log.outcome = sim::Outcome::kFell;
   const double per_tick = (0.25 + 0.0004) / 2;
   const double pad = (25.0 + 0.01) / 2;
-  EXPECT_NEAR(EffortCost(log, v), 4 * per_tick + 6 * pad, 1e-12);
-  EXPECT_GT(EffortCost(log, v), full);  // a fall never looks cheap
+  EXPECT_NEAR(EffortCost(log, v, false), 4 * per_tick + 6 * pad, 1e-12);
+  EXPECT_GT(EffortCost(log, v, false), full);  // a fall never looks cheap
 }
 
 TEST(EffortCost, RejectsMismatchedSizes) {
   sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
-  EXPECT_THROW(EffortCost(log, Vec::Ones(3)), Error);
+  EXPECT_THROW(EffortCost(log, Vec::Ones(3), false), Error);
 }
 
 TEST(Margins, ReachableLiftIsFeasibleWithTheExpectedValues) {
@@ -70,7 +87,7 @@ TEST(Margins, ReachableLiftIsFeasibleWithTheExpectedValues) {
   EXPECT_NEAR(g[1], -0.10, 1e-12);
   EXPECT_NEAR(g[2], 0.40 - 0.50, 1e-12);  // return: hands end at 0.50
   EXPECT_EQ(g[3], -1.0);                  // qp: not aborted
-  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions);
+  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions, false);
   EXPECT_TRUE(e.feasible) << e.reason;
   EXPECT_EQ(e.reason, "");
   EXPECT_DOUBLE_EQ(e.margin("grasp"), g[1]);
@@ -84,7 +101,7 @@ TEST(Margins, GraspNotReachedIsGradedByTheDistanceStillToGo) {
   // Not far enough forward: x 0.12 < 0.15 at best.
   const auto g2 = ComputeMargins(SyntheticLog(101, 0.12, 0.20, 0.50), kOptions);
   EXPECT_NEAR(g2[1], 0.03, 1e-12);
-  const Evaluation e = Summarize(SyntheticLog(101, 0.12, 0.20, 0.5), Vec::Ones(2), kOptions);
+  const Evaluation e = Summarize(SyntheticLog(101, 0.12, 0.20, 0.5), Vec::Ones(2), kOptions, false);
   EXPECT_FALSE(e.feasible);
   EXPECT_THAT(e.reason, HasSubstr("grasp"));
   EXPECT_THAT(e.reason, HasSubstr("+0.0300"));
@@ -121,7 +138,7 @@ TEST(Margins, FallIsInfeasibleAndEarlierFallsAreWorse) {
   EXPECT_NEAR(late[0], 0.1 * 0.4, 1e-12);
   EXPECT_GT(early[0], late[0]);
   EXPECT_EQ(late[3], -1.0);  // a fall is not a QP failure
-  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions);
+  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions, false);
   EXPECT_FALSE(e.feasible);
   EXPECT_THAT(e.reason, HasSubstr("fell at t = 0.60 s"));
   EXPECT_EQ(e.outcome, sim::Outcome::kFell);
@@ -142,7 +159,7 @@ TEST(Margins, QpFailureMarginIsTheLostFraction) {
   log.steps = 25;
   const auto g = ComputeMargins(log, kOptions);
   EXPECT_NEAR(g[3], 0.75, 1e-12);
-  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions);
+  const Evaluation e = Summarize(log, Vec::Ones(2), kOptions, false);
   EXPECT_FALSE(e.feasible);
   EXPECT_THAT(e.reason, HasSubstr("QP failed"));
 }
@@ -159,7 +176,98 @@ TEST(Margins, EmptyLogIsInfeasibleEverywhereButFinite) {
 }
 
 TEST(Margins, NamesAreStable) {
-  EXPECT_EQ(MarginNames(), (std::vector<std::string>{"stand", "grasp", "return", "qp"}));
+  EXPECT_EQ(MarginNames(kOptions), (std::vector<std::string>{"stand", "grasp", "return", "qp"}));
+  MarginOptions o;
+  EXPECT_EQ(MarginNames(o), (std::vector<std::string>{"front", "back", "left", "right", "height",
+                                                      "contact", "grasp", "return", "qp"}));
+  o.max_waist_tilt = 0.5;  // the optional posture limit adds its own margin
+  EXPECT_EQ(MarginNames(o)[6], "posture");
+  EXPECT_EQ(MarginNames(o).size(), 10u);
+}
+
+TEST(EffortCost, CountsTheJointLimitConstraintTorques) {
+  // A joint resting on its stop: the actuator gives 0 and the limit carries 4 N m. The
+  // paper's effort is what the joint carries, so with the limit counted it is not free.
+  sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
+  for (int k = 0; k < 5; ++k) {
+    log.tau.row(k) << 0.0, 2.0;
+    log.tau_limit.row(k) << 4.0, 0.0;
+  }
+  const Vec v = Vec::Ones(2);
+  EXPECT_NEAR(EffortCost(log, v, false), 5 * (0.0 + 0.04) / 2, 1e-15);
+  EXPECT_NEAR(EffortCost(log, v, true), 5 * (0.16 + 0.04) / 2, 1e-15);
+}
+
+TEST(DirectionalMargins, CoMForwardViolatesTheFrontAndClearsTheBack) {
+  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  const MarginOptions o;
+  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  SetSupport(&log, 40, 0.11, 0.0);  // 3 cm ahead of the front edge
+  Vec g = ComputeMargins(log, o);
+  ASSERT_EQ(g.size(), 9);
+  EXPECT_NEAR(g[0], 0.03, 1e-12);   // front
+  EXPECT_NEAR(g[1], -0.05, 1e-12);  // back: the CoM was never closer than 5 cm to it
+  EXPECT_NEAR(g[2], -0.1, 1e-12);
+  EXPECT_NEAR(g[3], -0.1, 1e-12);
+  // And backwards: only the back margin is violated.
+  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  SetSupport(&log, 40, -0.07, 0.0);
+  g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[0], -0.08, 1e-12);
+  EXPECT_NEAR(g[1], 0.02, 1e-12);
+  const Evaluation e = Summarize(log, Vec::Ones(2), o, false);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_THAT(e.reason, HasSubstr("back of the support polygon"));
+  EXPECT_DOUBLE_EQ(e.margin("back"), 0.02);
+  // Sideways.
+  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  SetSupport(&log, 10, 0.0, 0.13);
+  g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[2], 0.03, 1e-12);
+  EXPECT_NEAR(g[3], -0.1, 1e-12);
+}
+
+TEST(DirectionalMargins, HeightAndContactAreGraded) {
+  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  const MarginOptions o;  // min waist height 0.25 m, foot air time 0.1 s
+  Vec g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[4], 0.25 - 0.35, 1e-4);  // the waist dips to 0.35 m (sampled)
+  EXPECT_NEAR(g[5], -0.1, 1e-12);        // feet never left the floor
+  log.air_time[50] = 0.04;
+  EXPECT_NEAR(ComputeMargins(log, o)[5], -0.06, 1e-12);
+  EXPECT_TRUE(Summarize(log, Vec::Ones(2), o, false).feasible);
+}
+
+TEST(DirectionalMargins, AFallIsChargedToTheMarginOfItsCause) {
+  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  const MarginOptions o;
+  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  log.outcome = sim::Outcome::kFell;
+  log.steps = 60;
+  log.fall_cause = sim::FallCause::kSupport;
+  SetSupport(&log, 59, -0.11, 0.0);  // 6 cm behind: a fall backwards
+  Vec g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[1], 0.06 + 0.1 * 0.4, 1e-12);  // back: overshoot + penalty for 40 % lost
+  EXPECT_LT(g[0], 0.0);                        // front untouched
+  log.fall_cause = sim::FallCause::kContact;
+  SetSupport(&log, 59, 0.0, 0.0);
+  g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[5], 0.1 * 0.4, 1e-12);
+  EXPECT_LT(g[1], 0.0);
+  log.fall_cause = sim::FallCause::kHeight;
+  g = ComputeMargins(log, o);
+  EXPECT_NEAR(g[4], 0.1 * 0.4, 1e-12);  // max(0.25 - 0.35, 0) + penalty
+}
+
+TEST(DirectionalMargins, PostureMarginOnlyWithThePostureLimit) {
+  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  MarginOptions o;
+  o.max_waist_tilt = 0.5;
+  log.waist_tilt[30] = 0.6;
+  const Vec g = ComputeMargins(log, o);
+  ASSERT_EQ(g.size(), 10);
+  EXPECT_NEAR(g[6], 0.1, 1e-12);
+  EXPECT_EQ(ComputeMargins(log, MarginOptions{}).size(), 9);
 }
 
 }  // namespace

@@ -96,6 +96,7 @@ std::string LiftBoxSource::Fingerprint() const {
   YAML::Emitter emitter;
   emitter << root;
   out << "lift_box config\n" << emitter.c_str() << "\n";
+  if (!c.overrides.empty()) out << "overrides\n" << c.overrides << "\n";
   // Robot model files.
   const fs::path robot_dir = fs::is_directory(c.robot) ? c.robot : c.robot.parent_path();
   std::vector<fs::path> files;

@@ -12,12 +12,6 @@
 namespace wbmo::task {
 namespace {
 
-// Task axes a trajectory may drive (Cartesian tasks with a position reference).
-const std::set<std::string>& DrivableTasks() {
-  static const std::set<std::string> tasks = {"Waist", "CoM", "LeftHand", "RightHand"};
-  return tasks;
-}
-
 int AxisIndex(char c) {
   switch (c) {
     case 'x':
@@ -60,29 +54,30 @@ void ParseThresholds(const YamlMap& t, LiftBoxConfig* c) {
   const YamlMap s = t.Map("standing");
   sim::FallCriteria& f = c->rollout.fall;
   f.min_waist_height = s.GetInRange("min_waist_height", 0.0, 3.0);
-  f.max_waist_tilt = s.GetInRange("max_waist_tilt_deg", 1.0, 180.0) * M_PI / 180.0;
+  // Optional posture limit (not a fall criterion; sim::FallCriteria): absent = none.
+  f.max_waist_tilt = s.Has("max_waist_tilt_deg")
+                         ? s.GetInRange("max_waist_tilt_deg", 1.0, 180.0) * M_PI / 180.0
+                         : 0.0;
   f.max_com_outside = s.GetInRange("max_com_outside", 0.0, 1.0);
   f.max_foot_air_time = s.GetInRange("max_foot_air_time", 0.0, 10.0);
   f.no_other_contact = s.Get<bool>("no_other_contact");
   c->fall_penalty = s.GetInRange("fall_penalty", 1e-6, 100.0);
+  const std::string margins = s.Get<std::string>("margins", "directional");
+  if (margins != "directional" && margins != "combined")
+    s.Fail("margins", "expected directional or combined");
+  c->directional_margins = margins == "directional";
   s.Finish();
   t.Finish();
 }
 
 void ParseCost(const YamlMap& cost, LiftBoxConfig* c) {
   const YamlMap w = cost.Map("weights");
-  const auto& groups = robot::JointGroupNames();
-  for (const std::string& g : w.Keys()) {
-    if (std::find(groups.begin(), groups.end(), g) == groups.end()) {
-      std::string known;
-      for (const auto& n : groups) known += (known.empty() ? "" : ", ") + n;
-      w.Fail(g, "unknown joint group (known: " + known + ")");
-    }
-    c->group_weights[g] = w.GetInRange(g, 0.0, 1000.0);
-  }
+  // Group names are the robot's (robot.yaml `groups`), checked by JointWeights.
+  for (const std::string& g : w.Keys()) c->group_weights[g] = w.GetInRange(g, 0.0, 1000.0);
   Remember(c, cost, "weights");
   w.Finish();
   c->default_weight = cost.GetInRange("default_weight", 0.0, 1000.0);
+  c->count_limit_torques = cost.Get<bool>("limit_torques", true);
   cost.Finish();
 }
 
@@ -95,9 +90,9 @@ void ParseTrajectories(const YamlMap& t, LiftBoxConfig* c) {
       const std::string task = dot == std::string::npos ? "" : ch.substr(0, dot);
       const int axis =
           dot != std::string::npos && dot + 2 == ch.size() ? AxisIndex(ch[dot + 1]) : -1;
-      if (axis < 0 || !DrivableTasks().count(task))
-        t.Fail(name, fmt::format("'{}' is not a task axis: expected <Task>.<x|y|z> with Task one "
-                                 "of Waist, CoM, LeftHand, RightHand",
+      if (axis < 0 || task.empty())
+        t.Fail(name, fmt::format("'{}' is not a task axis: expected <Task>.<x|y|z>, Task a frame "
+                                 "or com task of the controller",
                                  ch));
       if (!used_channels.insert(ch).second)
         t.Fail(name, fmt::format("task axis '{}' is driven twice", ch));
@@ -168,6 +163,11 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
     c.retargeting.samples = r.Get<int>("samples", c.retargeting.samples);
     if (c.retargeting.samples < 2 || c.retargeting.samples > 100000)
       r.Fail("samples", "expected an integer in [2, 100000]");
+    const std::string hands = r.Get<std::string>("hands_relative_to", "pelvis");
+    if (hands != "pelvis" && hands != "floor")
+      r.Fail("hands_relative_to", "expected pelvis or floor");
+    c.retargeting.hands_frame =
+        hands == "pelvis" ? retarget::HandsFrame::kPelvis : retarget::HandsFrame::kFloor;
     if (r.Has("chains")) {
       const YamlMap chains = r.Map("chains");
       c.retargeting.quantity_chains.clear();
@@ -219,6 +219,7 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
   ParseThresholds(root.Map("thresholds"), &c);
   const YamlMap payload = root.Map("payload");
   c.rollout.payload_mass = payload.GetInRange("mass", 0.0, 100.0);
+  c.rollout.payload_in_com = payload.Get<bool>("in_com", true);
   payload.Finish();
   ParseCost(root.Map("cost"), &c);
 
@@ -227,16 +228,56 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
   return c;
 }
 
+namespace {
+
+// Applies a variant's `overrides:` (dotted key path -> YAML value) to the base's root node.
+// The parent of every key must exist in the base; the key itself may be new (an optional key).
+void ApplyOverrides(const YamlMap& variant, YAML::Node root) {
+  const YamlMap overrides = variant.Map("overrides");
+  for (const std::string& key : overrides.Keys()) {
+    std::vector<std::string> parts;
+    for (std::size_t at = 0; at <= key.size();) {
+      const std::size_t dot = std::min(key.find('.', at), key.size());
+      parts.push_back(key.substr(at, dot - at));
+      at = dot + 1;
+    }
+    YAML::Node node = root;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      if (parts[i].empty() || !node.IsMap() || !node[parts[i]])
+        overrides.Fail(key, fmt::format("the base has no key '{}'", parts[i]));
+      node.reset(node[parts[i]]);
+    }
+    if (!node.IsMap() || parts.back().empty())
+      overrides.Fail(key, "expected a dotted path to a key of the base, e.g. payload.in_com");
+    node[parts.back()] = YAML::Clone(overrides.Node(key));
+  }
+  overrides.Finish();
+}
+
+}  // namespace
+
 LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file) {
   const YamlMap root = YamlMap::LoadFile(file);
   if (!root.Has("base")) return ParseLiftBoxConfig(root);
-  // A campaign variant (configs/quick.yaml): the experiment of `base`, with its own campaign
-  // section. Nothing else may be overridden, so two variants always run the same experiment.
+  // A variant: the experiment of `base` with its own campaign section (configs/quick.yaml)
+  // and, for ablations, `overrides:` of named keys (configs/ablation/). Nothing else may be
+  // changed, so what a variant changes is always written in it.
   const std::filesystem::path base = root.GetPath("base");
   if (!std::filesystem::exists(base)) root.Fail("base", "no such file: " + base.string());
-  if (YamlMap::LoadFile(base).Has("base"))
+  const YamlMap base_map = YamlMap::LoadFile(base);
+  if (base_map.Has("base"))
     root.Fail("base", "the base config must be a whole experiment, not another variant");
-  LiftBoxConfig c = ParseLiftBoxConfig(YamlMap::LoadFile(base));
+  LiftBoxConfig c;
+  if (root.Has("overrides")) {
+    YAML::Node node = YAML::LoadFile(base.string());
+    ApplyOverrides(root, node);
+    c = ParseLiftBoxConfig(YamlMap(node, base, ""));
+    YAML::Emitter emitter;
+    emitter << root.Node("overrides");
+    c.overrides = emitter.c_str();
+  } else {
+    c = ParseLiftBoxConfig(base_map);
+  }
   c.optimization = root.Node("optimization");
   root.Finish();  // any other key: "unknown key"
   return c;
@@ -249,7 +290,13 @@ Vec JointWeights(const LiftBoxConfig& config, const robot::RobotModel& model) {
   Vec v = Vec::Constant(static_cast<Eigen::Index>(joints.size()), config.default_weight);
   std::vector<std::string> set_by(joints.size());
   for (const auto& [group, weight] : config.group_weights) {
-    for (int i : model.GroupJoints(group)) {
+    std::vector<int> members;
+    try {
+      members = model.GroupJoints(group);
+    } catch (const Error& e) {
+      Fail(config.Where("cost.weights"), "{}: {}", group, e.what());
+    }
+    for (int i : members) {
       const auto ui = static_cast<std::size_t>(i);
       if (!set_by[ui].empty() && v[i] != weight)
         Fail(config.Where("cost.weights"),
@@ -262,15 +309,19 @@ Vec JointWeights(const LiftBoxConfig& config, const robot::RobotModel& model) {
   return v;
 }
 
-double EffortCost(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v) {
+double EffortCost(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v,
+                  bool count_limit_torques) {
   const Eigen::Index nj = log.tau_max.size();
-  if (v.size() != nj || log.tau.cols() != nj || log.steps > log.tau.rows() || nj == 0)
+  if (v.size() != nj || log.tau.cols() != nj || log.steps > log.tau.rows() || nj == 0 ||
+      (count_limit_torques && (log.tau_limit.cols() != nj || log.tau_limit.rows() < log.steps)))
     throw Error(fmt::format("EffortCost: sizes disagree (v {}, tau_max {}, tau {} x {})", v.size(),
                             nj, log.tau.rows(), log.tau.cols()));
   const Eigen::ArrayXd scale = v.array() / log.tau_max.array();
   double f = 0.0;
   for (int k = 0; k < log.steps; ++k) {
-    f += (log.tau.row(k).transpose().array() * scale).square().sum() / static_cast<double>(nj);
+    Eigen::ArrayXd tau = log.tau.row(k).transpose().array();
+    if (count_limit_torques) tau += log.tau_limit.row(k).transpose().array();
+    f += (tau * scale).square().sum() / static_cast<double>(nj);
   }
   const int missing = std::max(0, log.planned_steps - log.steps);
   f += missing * v.squaredNorm() / static_cast<double>(nj);
@@ -279,35 +330,93 @@ double EffortCost(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v) {
 
 // ---- Margins ------------------------------------------------------------------------------------
 
-const std::vector<std::string>& MarginNames() {
-  static const std::vector<std::string> names = {"stand", "grasp", "return", "qp"};
+MarginOptions MarginOptionsOf(const LiftBoxConfig& config) {
+  MarginOptions o;
+  o.grasp = config.rollout.grasp;
+  o.return_z_min = config.return_z_min;
+  o.fall_penalty = config.fall_penalty;
+  o.directional = config.directional_margins;
+  o.min_waist_height = config.rollout.fall.min_waist_height;
+  o.max_foot_air_time = config.rollout.fall.max_foot_air_time;
+  o.max_waist_tilt = config.rollout.fall.max_waist_tilt;
+  return o;
+}
+
+std::vector<std::string> MarginNames(const MarginOptions& options) {
+  std::vector<std::string> names;
+  if (options.directional) {
+    names = {"front", "back", "left", "right", "height", "contact"};
+    if (options.max_waist_tilt > 0.0) names.emplace_back("posture");
+  } else {
+    names = {"stand"};
+  }
+  for (const char* n : {"grasp", "return", "qp"}) names.emplace_back(n);
   return names;
 }
 
-MarginOptions MarginOptionsOf(const LiftBoxConfig& config) {
-  return {config.rollout.grasp, config.return_z_min, config.fall_penalty};
+namespace {
+
+// The standing margins of MarginNames' first entries (header comment), without fall penalty.
+// Returns them and the index of the margin a fall of `cause` is charged to.
+std::vector<double> StandingMargins(const sim::RolloutLog& log, const MarginOptions& o,
+                                    int* fall_margin) {
+  const int n = log.steps;
+  constexpr double kLostPolygon = 1.0;  // m: a lost support polygon counts 1 m outside
+  if (!o.directional) {
+    double stand = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) stand = std::max(stand, std::min(log.com_outside[k], kLostPolygon));
+    *fall_margin = 0;
+    return {stand};
+  }
+  std::vector<double> g(o.max_waist_tilt > 0.0 ? 7 : 6, -std::numeric_limits<double>::infinity());
+  double low = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    for (int side = 0; side < 4; ++side)
+      g[static_cast<std::size_t>(side)] = std::max(g[static_cast<std::size_t>(side)],
+                                                   std::min(log.overshoot(k, side), kLostPolygon));
+    low = std::min(low, log.p_waist(k, 2));
+    g[5] = std::max(g[5], log.air_time[k] - o.max_foot_air_time);
+    if (g.size() > 6) g[6] = std::max(g[6], log.waist_tilt[k] - o.max_waist_tilt);
+  }
+  g[4] = o.min_waist_height - low;
+  switch (log.fall_cause) {
+    case sim::FallCause::kHeight:
+      *fall_margin = 4;
+      break;
+    case sim::FallCause::kContact:
+      *fall_margin = 5;
+      break;
+    case sim::FallCause::kPosture:
+      *fall_margin = g.size() > 6 ? 6 : 5;
+      break;
+    default:  // the support polygon: the worst side
+      *fall_margin = static_cast<int>(std::max_element(g.begin(), g.begin() + 4) - g.begin());
+  }
+  return g;
 }
 
-Eigen::Matrix<double, kNumMargins, 1> ComputeMargins(const sim::RolloutLog& log,
-                                                     const MarginOptions& options) {
-  Eigen::Matrix<double, kNumMargins, 1> g;
+}  // namespace
+
+Vec ComputeMargins(const sim::RolloutLog& log, const MarginOptions& options) {
+  const std::size_t n_stand = MarginNames(options).size() - 3;
+  Vec g(static_cast<Eigen::Index>(n_stand + 3));
   const int n = log.steps;
   const double planned = std::max(1, log.planned_steps);
   const double lost = std::max(0, log.planned_steps - n) / planned;
   const bool aborted =
       log.outcome == sim::Outcome::kQpFailed || log.outcome == sim::Outcome::kSimUnstable;
+  const auto ns = static_cast<Eigen::Index>(n_stand);
   if (n == 0) {
-    g << options.fall_penalty, 1.0, 1.0, 1.0;
-    if (!aborted) g[3] = -1.0;
+    g.head(ns).setConstant(options.fall_penalty);
+    g.tail<3>() << 1.0, 1.0, aborted ? 1.0 : -1.0;
     return g;
   }
 
-  // Standing: worst CoM position relative to the support polygon (a lost support polygon,
-  // +inf, counts as 1 m outside so the margin stays finite).
-  double stand = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k) stand = std::max(stand, std::min(log.com_outside[k], 1.0));
+  int fall_margin = 0;
+  const std::vector<double> stand = StandingMargins(log, options, &fall_margin);
+  for (std::size_t i = 0; i < n_stand; ++i) g[static_cast<Eigen::Index>(i)] = stand[i];
   if (log.outcome == sim::Outcome::kFell)
-    stand = std::max(stand, 0.0) + options.fall_penalty * lost;
+    g[fall_margin] = std::max(g[fall_margin], 0.0) + options.fall_penalty * lost;
 
   // Grasp (Eqs. 15-16): the best tick.
   double grasp = std::numeric_limits<double>::infinity();
@@ -328,7 +437,7 @@ Eigen::Matrix<double, kNumMargins, 1> ComputeMargins(const sim::RolloutLog& log,
   for (int k = from; k < n; ++k)
     high = std::max(high, std::min(log.p_lhand(k, 2), log.p_rhand(k, 2)));
 
-  g << stand, grasp, options.return_z_min - high, aborted ? lost : -1.0;
+  g.tail<3>() << grasp, options.return_z_min - high, aborted ? lost : -1.0;
   return g;
 }
 
@@ -336,18 +445,47 @@ Eigen::Matrix<double, kNumMargins, 1> ComputeMargins(const sim::RolloutLog& log,
 // -----------------------------------------------------------------------------------
 
 double Evaluation::margin(std::string_view name) const {
-  const auto& names = MarginNames();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return margins[static_cast<Eigen::Index>(i)];
+  for (std::size_t i = 0; i < margin_names.size(); ++i) {
+    if (margin_names[i] == name) return margins[static_cast<Eigen::Index>(i)];
   }
   throw Error(fmt::format("unknown margin '{}'", name));
 }
 
+namespace {
+
+// What a violated margin means, for the reason text.
+std::string MarginMeaning(const std::string& name) {
+  static const std::map<std::string, std::string> what = {
+      {"stand", "not standing (CoM vs support polygon, fall)"},
+      {"front", "CoM beyond the front of the support polygon"},
+      {"back", "CoM beyond the back of the support polygon"},
+      {"left", "CoM beyond the left of the support polygon"},
+      {"right", "CoM beyond the right of the support polygon"},
+      {"height", "waist too low (fall)"},
+      {"contact", "a foot off the floor or another body on it"},
+      {"posture", "waist tilt beyond the posture limit"},
+      {"grasp", "grasp region not reached (Eqs. 15-16)"},
+      {"return", "hands not raised after the grasp (Eq. 17)"},
+      {"qp", "roll-out aborted"}};
+  const auto it = what.find(name);
+  return it == what.end() ? name : it->second;
+}
+
+std::string MarginUnit(const std::string& name) {
+  if (name == "qp") return "";
+  if (name == "contact") return " s";
+  if (name == "posture") return " rad";
+  return " m";
+}
+
+}  // namespace
+
 Evaluation Summarize(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v,
-                     const MarginOptions& options) {
+                     const MarginOptions& options, bool count_limit_torques) {
   Evaluation e;
-  e.cost = EffortCost(log, v);
+  e.cost = EffortCost(log, v, count_limit_torques);
   e.margins = ComputeMargins(log, options);
+  e.margin_names = MarginNames(options);
   e.feasible = (e.margins.array() <= 0.0).all() && std::isfinite(e.cost);
   e.outcome = log.outcome;
   e.steps = log.steps;
@@ -359,15 +497,13 @@ Evaluation Summarize(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v,
 
   // The reason: the roll-out's own (fall, QP, instability) first, then every failed margin.
   std::string reason = log.outcome == sim::Outcome::kCompleted ? "" : log.reason;
-  static const char* kWhat[kNumMargins] = {
-      "not standing (CoM vs support polygon, fall)", "grasp region not reached (Eqs. 15-16)",
-      "hands not raised after the grasp (Eq. 17)", "roll-out aborted"};
-  const auto& names = MarginNames();
-  for (int i = 0; i < kNumMargins; ++i) {
-    if (e.margins[i] <= 0.0) continue;
-    if (i == 3 && !reason.empty()) continue;  // the abort is already the reason
-    reason += fmt::format("{}{} (margin {} = {:+.4f}{})", reason.empty() ? "" : "; ", kWhat[i],
-                          names[static_cast<std::size_t>(i)], e.margins[i], i == 3 ? "" : " m");
+  for (std::size_t i = 0; i < e.margin_names.size(); ++i) {
+    const std::string& name = e.margin_names[i];
+    const double g = e.margins[static_cast<Eigen::Index>(i)];
+    if (g <= 0.0) continue;
+    if (name == "qp" && !reason.empty()) continue;  // the abort is already the reason
+    reason += fmt::format("{}{} (margin {} = {:+.4f}{})", reason.empty() ? "" : "; ",
+                          MarginMeaning(name), name, g, MarginUnit(name));
   }
   if (reason.empty()) reason = "cost is not finite";
   e.reason = reason;
@@ -423,6 +559,7 @@ LiftBoxTask::LiftBoxTask(LiftBoxConfig config, std::shared_ptr<const robot::Robo
     channels_.push_back({spec.task, spec.axis, first.TrajectoryIndex(spec.trajectory)});
   v_ = JointWeights(config_, *model_);
   margin_options_ = MarginOptionsOf(config_);
+  margin_names_ = MarginNames(margin_options_);
 }
 
 LiftBoxTask::~LiftBoxTask() = default;
@@ -509,7 +646,8 @@ Evaluation LiftBoxWorker::Evaluate(const std::string& set, const Eigen::Ref<cons
 Evaluation LiftBoxWorker::Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x) {
   task_->FullWeights(set, x, &w_);
   rollout_->Run(&set.promp, w_, &log_);
-  return Summarize(log_, task_->joint_weights(), task_->margin_options());
+  return Summarize(log_, task_->joint_weights(), task_->margin_options(),
+                   task_->config().count_limit_torques);
 }
 
 }  // namespace wbmo::task

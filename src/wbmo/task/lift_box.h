@@ -2,22 +2,33 @@
 // constraint margins (Eqs. 15-17 and standing), and Evaluate(weights) -> Evaluation, the
 // function the optimizers call.
 //
-// Margins (g <= 0 is feasible; all in metres except qp, all graded, never 0/1 flags, because
-// COBYLA builds linear models of them). Computed from the MEASURED state of the roll-out log,
-// rows k = 0 .. steps-1:
-//   stand   = max_k d_k, d_k = signed distance of the CoM ground projection to the edge of
-//             the support polygon (> 0 outside, sim::SupportMonitor). If the roll-out ended
-//             with a fall: max(stand, 0) + fall_penalty * (N - steps) / N, so a fall is always
-//             infeasible and an earlier fall is worse (N = planned ticks).
+// Margins (g <= 0 is feasible; graded, never 0/1 flags, because COBYLA builds linear models
+// of them and the (1+1)-CMA-ES averages their constraint vectors). Computed from the MEASURED
+// state of the roll-out log, rows k = 0 .. steps-1; N = planned ticks, lost = (N - steps) / N.
+// Standing, directional (MarginOptions::directional, the default): one margin per way of
+// falling, so that falling forwards and falling backwards are separate constraints:
+//   front, back, left, right = max_k of the CoM's overshoot beyond the support polygon's
+//             extent on that side (sim::SupportState::overshoot, m; < 0 inside; a lost
+//             polygon counts 1 m). Within the polygon's bounding box rather than the polygon:
+//             the double-support polygon of parallel soles is nearly that box.
+//   height  = min_waist_height - min_k Z_waist (m)
+//   contact = max_k (longest time a foot has been off the floor) - max_foot_air_time (s)
+//   posture = max_k waist tilt - max_waist_tilt (rad), only with the optional posture limit
+// A fall adds fall_penalty * lost to max(margin, 0) of the margin of its cause (support: the
+// worst side), so a fall is always infeasible and an earlier fall is worse.
+// Standing, combined (the earlier model, for the ablation): one margin
+//   stand   = max_k d_k, d_k = signed distance of the CoM projection to the support polygon's
+//             edge (> 0 outside); after a fall max(stand, 0) + fall_penalty * lost.
+// Then, in both forms:
 //   grasp   = min_k c_k, c_k = max over hands of max(x_min - X, Z - z_max) (Eqs. 15-16,
 //             sim::GraspViolation): < 0 iff both hands were in the box region at some tick.
 //   return  = z_min - max_{k >= k*} min(Z_lhand, Z_rhand) (Eq. 17), k* = the tick of the
 //             grasp (the first k with c_k < 0, when the payload was attached) or, if the
 //             grasp never held, the best grasp tick argmin_k c_k.
-//   qp      = (N - steps) / N in (0, 1] when the roll-out was aborted by a QP failure or a
-//             simulation instability, -1 otherwise.
-// An empty log (fall during the settle period) gives stand = fall_penalty, grasp = return =
-// qp = 1.
+//   qp      = lost in (0, 1] when the roll-out was aborted by a QP failure or a simulation
+//             instability, -1 otherwise.
+// An empty log (fall during the settle period) gives fall_penalty on every standing margin and
+// 1 on grasp, return and qp.
 #pragma once
 
 #include <array>
@@ -76,6 +87,11 @@ struct LiftBoxConfig {
   double fall_penalty = 0.1;             // m of the stand margin per whole roll-out lost to a fall
   std::map<std::string, double> group_weights;  // v_i of Eq. 13 per joint group
   double default_weight = 1.0;                  // v_i of joints in no weighted group
+  bool count_limit_torques = true;  // Eq. 13's tau includes the joint-limit constraint torques
+  bool directional_margins = true;  // standing margins per side (header comment) or one
+  // A variant's `overrides:` (dotted key -> value, applied to the base), as YAML text, for
+  // the fingerprint and the reports; empty for a whole experiment.
+  std::string overrides;
   // Combined initial sets in config order: name -> manifest groups.
   std::vector<std::pair<std::string, std::vector<std::string>>> combined_sets;
   bool single_demo_sets = true;  // every demonstration is also a set (its id)
@@ -109,32 +125,40 @@ Vec JointWeights(const LiftBoxConfig& config, const robot::RobotModel& model);
 // QP failure, instability) is padded: each missing tick counts (1/n_j) sum_i v_i^2, the value
 // with every joint at its torque limit (the most a tick can cost within the limits), so a
 // fall never looks cheap.
-double EffortCost(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v);
+// With count_limit_torques, tau_i(k) is the actuator torque plus the torque of MuJoCo's
+// joint-limit constraint on the joint (log.tau_limit): a joint resting on its stop carries
+// load that a real joint's motor or structure pays for, so it is not free effort.
+double EffortCost(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v,
+                  bool count_limit_torques);
 
 // ---- Margins --------------------------------------------------------------------------------
 
-inline constexpr int kNumMargins = 4;
-// "stand", "grasp", "return", "qp" (the order of Evaluation::margins; header comment).
-const std::vector<std::string>& MarginNames();
-
 struct MarginOptions {
-  sim::GraspRegion grasp;      // Eqs. 15-16
-  double return_z_min = 0.40;  // Eq. 17
-  double fall_penalty = 0.1;   // m
+  sim::GraspRegion grasp;           // Eqs. 15-16
+  double return_z_min = 0.40;       // Eq. 17
+  double fall_penalty = 0.1;        // m
+  bool directional = true;          // standing margins per side (header comment)
+  double min_waist_height = 0.25;   // m (sim::FallCriteria)
+  double max_foot_air_time = 0.10;  // s
+  double max_waist_tilt = 0.0;      // rad; > 0: a posture margin
 };
 MarginOptions MarginOptionsOf(const LiftBoxConfig& config);
 
-// The four margins (MarginNames() order) of a roll-out log (header comment).
-Eigen::Matrix<double, kNumMargins, 1> ComputeMargins(const sim::RolloutLog& log,
-                                                     const MarginOptions& options);
+// The margin names in Evaluation::margins order: directional "front", "back", "left",
+// "right", "height", "contact"[, "posture"], or combined "stand"; then "grasp", "return", "qp".
+std::vector<std::string> MarginNames(const MarginOptions& options);
+
+// The margins (MarginNames(options) order) of a roll-out log (header comment).
+Vec ComputeMargins(const sim::RolloutLog& log, const MarginOptions& options);
 
 // ---- Evaluation -----------------------------------------------------------------------------
 
 struct Evaluation {
-  double cost = 0.0;                              // F, Eq. 13
-  Eigen::Matrix<double, kNumMargins, 1> margins;  // MarginNames() order, <= 0 feasible
-  bool feasible = false;                          // every margin <= 0
-  std::string reason;                             // "" when feasible; else why not
+  double cost = 0.0;  // F, Eq. 13
+  Vec margins;        // margin_names order, <= 0 feasible
+  std::vector<std::string> margin_names;
+  bool feasible = false;  // every margin <= 0
+  std::string reason;     // "" when feasible; else why not
   sim::Outcome outcome = sim::Outcome::kCompleted;
   int steps = 0;          // control ticks simulated
   int planned_steps = 0;  // N
@@ -147,7 +171,7 @@ struct Evaluation {
 
 // Cost, margins, feasibility and the reason from a finished roll-out log.
 Evaluation Summarize(const sim::RolloutLog& log, const Eigen::Ref<const Vec>& v,
-                     const MarginOptions& options);
+                     const MarginOptions& options, bool count_limit_torques);
 
 // ---- The task: what the optimizers evaluate ---------------------------------------------------
 
@@ -191,7 +215,7 @@ class LiftBoxTask {
   const Vec& upper() const { return upper_; }
   // "waist_z[0]" .. "waist_z[4]", "com_x[0]" .. "com_x[4]".
   const std::vector<std::string>& variable_names() const { return variable_names_; }
-  const std::vector<std::string>& margin_names() const { return MarginNames(); }
+  const std::vector<std::string>& margin_names() const { return margin_names_; }
   // x0 of a set: its mean weights of the optimized trajectories (not clipped to the bounds;
   // the bench decides what to do with a start outside them).
   Vec StartPoint(const std::string& set) const;
@@ -220,6 +244,7 @@ class LiftBoxTask {
   std::vector<std::pair<Eigen::Index, Eigen::Index>> blocks_;  // (offset in K, length)
   std::vector<sim::Channel> channels_;
   MarginOptions margin_options_;
+  std::vector<std::string> margin_names_;
   std::unique_ptr<Pool> pool_;
 };
 
