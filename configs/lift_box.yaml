@@ -10,6 +10,9 @@ demonstrations:
   retargeting:            # Eq. 10 (retarget::RetargetOptions)
     samples: 100          # phase samples per demonstration
     chains: {waist: [leg], com: [leg], hands: [arm, trunk]}  # k = robot / human lengths
+    # Eq. 10's "relative position w.r.t. a base link": the hand's motion relative to the
+    # pelvis is scaled by k_hands, the pelvis's own motion by k_waist (retarget/retarget.h).
+    hands_relative_to: pelvis
 
 # ProMPs (Eqs. 5-9): one ProMP over the four trajectories of every initial set.
 promp:
@@ -44,7 +47,7 @@ sets:
     all: [straight, bent]
 
 # The whole-body controller (control::LoadControllerConfig), stack S_1 of Eq. 4. Task axes
-# as in the paper: Waist Z follows waist_z, its orientation is held, its X and Y are free;
+# as in the paper: Waist Z follows waist_z, its X, Y and orientation are free;
 # CoM X follows com_x, Y is held; hands X and Z follow the hand ProMP, Y is held; feet: full
 # pose held; Head: the neck joints held. Every held axis keeps its value at t = 0.
 controller:
@@ -62,7 +65,10 @@ controller:
     LeftFoot:  {type: frame, frame: left_foot, axes: [position, orientation], gain: 200}
     RightFoot: {type: frame, frame: right_foot, axes: [position, orientation], gain: 200}
     Head:      {type: joints, group: neck, gain: 10}
-    Waist:     {type: frame, frame: waist, axes: [z, orientation], gain: 20, max_error: 0.05}
+    # Waist: Z only, as the paper names it (Section IV-A, "Z-Axis of the waist"): the pelvis
+    # pitches freely, as the recorded people's pelvis does (data/demos/README.md); level 1
+    # stays well posed (NOTES.md: yaw and roll stay within 0.01 deg over the roll-outs).
+    Waist:     {type: frame, frame: waist, axes: [z], gain: 20, max_error: 0.05}
     LeftHand:  {type: frame, frame: left_hand, axes: [position], gain: 20, max_error: 0.05}
     RightHand: {type: frame, frame: right_hand, axes: [position], gain: 20, max_error: 0.05}
     CoM:       {type: com, axes: [x, y], gain: 20, max_error: 0.05}
@@ -82,21 +88,26 @@ rollout:
 thresholds:
   grasp: {x_min: 0.15, z_max: 0.30}  # Eqs. 15-16, both hands
   return: {z_min: 0.40}              # Eq. 17, both hands, after the grasp
-  standing:                          # "the robot must be standing up" (ours, see sim/rollout.h)
+  # "The robot must be standing up": a fall is what falling is (sim/rollout.h FallCriteria),
+  # the base sinking, another body on the floor, a foot in the air, the CoM far outside the
+  # support. No posture limit: a bent pelvis is a posture (`max_waist_tilt_deg` would add one).
+  standing:
     min_waist_height: 0.25           # m
-    max_waist_tilt_deg: 45
     max_com_outside: 0.05            # m beyond the support polygon's edge
     max_foot_air_time: 0.1           # s
     no_other_contact: true           # only the soles may touch the floor
-    fall_penalty: 0.1                # m added to the stand margin per roll-out lost to a fall
+    fall_penalty: 0.1                # added to the margin of a fall's cause per roll-out lost
+    margins: directional             # one margin per side, height, contact (task/lift_box.h)
 
 payload:
   mass: 1.0               # kg, attached when Eqs. 15-16 first hold
+  in_com: true            # then part of the CoM the CoM task tracks and the margins judge
 
 # Eq. 13 weights v_i by joint group (robot.yaml groups); every other joint: default_weight.
 cost:
   weights: {hips: 5, torso: 5, shoulders: 5, knees: 0.1, ankles: 0.1}
   default_weight: 1
+  limit_torques: true     # tau of Eq. 13 includes the joint-limit constraint torque (no free load)
 
 # The benchmark campaign (Section IV-B, Table II), read by bench:: (`wbmo benchmark`):
 # every initial set x every algorithm x its seeds; each run has a budget of K roll-outs.
