@@ -4,6 +4,7 @@
 base: ../lift_box.yaml
 
 overrides:
+  robot: ../models/icub/robot_home_knee_0.2.yaml       # the home knee -0.2 rad
   controller.tasks.Waist.axes: [z, orientation]   # the pelvis orientation held
   thresholds.standing.max_waist_tilt_deg: 45        # tilt > 45 deg = a fall
   thresholds.standing.margins: combined             # one stand margin

@@ -1,9 +1,11 @@
-# Ablation (issue #11, README): the model before issue #11 (every change of its section 2 undone)
+# Ablation (issue #11, README): the model before issue #11 (every change of its section 2 undone,
+# the earlier home posture included)
 # The experiment of ../lift_box.yaml with the overrides below; budgets: COBYLA K = 500 and
 # CCMA-ES 5 seeds x K = 500 (run on the set 'all'). Not Table II.
 base: ../lift_box.yaml
 
 overrides:
+  robot: ../models/icub/robot_home_knee_0.2.yaml       # the home knee -0.2 rad
   controller.tasks.Waist.axes: [z, orientation]   # the pelvis orientation held
   thresholds.standing.max_waist_tilt_deg: 45        # tilt > 45 deg = a fall
   thresholds.standing.margins: combined             # one stand margin

@@ -4,6 +4,7 @@
 base: ../lift_box.yaml
 
 overrides:
+  robot: ../models/icub/robot_home_knee_0.2.yaml       # the home knee -0.2 rad
   thresholds.standing.margins: combined             # one stand margin
   cost.limit_torques: false                         # joint-limit torques are free
   payload.in_com: false                             # the box not in the balance

@@ -61,16 +61,21 @@ limits:
   r_elbow:          {torque: 15.0, velocity: 7.0}
   r_wrist_prosup:   {torque: 3.0, velocity: 7.0}
 
-# Home posture (rad): standing with slightly bent knees (feet flat: hip + knee + ankle
-# pitch = 0), upper arms near vertical, forearms forward (hands at Z ~0.49 m). Joints not listed are 0. The floating base
-# is placed by the loader (soles on the floor, sole-centre midpoint at the origin).
+# Home posture (rad): standing with bent knees (feet flat: hip + knee + ankle pitch = 0),
+# upper arms near vertical, forearms forward (hands at Z ~0.47 m). Joints not listed are 0.
+# The floating base is placed by the loader (soles on the floor, sole-centre midpoint at the
+# origin). The knee bend keeps the waist task well conditioned (NOTES.md, session 3): the
+# retargeted waist references start at home and rise above it by up to 21.4 mm (the 5-basis
+# ProMPs overshoot the recordings' end), so home must be at least that far below the
+# straight-leg waist height (0.6195 m). Knee -0.7 rad puts it 26.4 mm below (-0.6: 19.4 mm;
+# the earlier -0.2: 2.2 mm, a near-singular start); 10 s standing: 8.0 mm base drift.
 home:
-  l_hip_pitch: 0.10
-  l_knee: -0.20
-  l_ankle_pitch: 0.10
-  r_hip_pitch: 0.10
-  r_knee: -0.20
-  r_ankle_pitch: 0.10
+  l_hip_pitch: 0.35
+  l_knee: -0.70
+  l_ankle_pitch: 0.35
+  r_hip_pitch: 0.35
+  r_knee: -0.70
+  r_ankle_pitch: 0.35
   l_shoulder_pitch: 0.10
   l_shoulder_roll: 0.10
   l_elbow: 0.90

@@ -86,18 +86,43 @@ TEST(LiftBoxSource, SetsStartPointsAndFingerprint) {
   EXPECT_TRUE(source.Versions().contains("mujoco"));
 }
 
+TEST(LiftBoxSource, EveryShippedVariantLoadsAndDiffersFromTheBaseOnlyAsItSays) {
+  // configs/ablation/ and configs/step/: each file loads (its overrides name keys of the base)
+  // and carries a campaign section; an ablation with overrides has its own fingerprint.
+  const task::LiftBoxConfig base =
+      task::LoadLiftBoxConfig(fs::path(WBMO_SOURCE_DIR) / "configs/lift_box.yaml");
+  int n = 0;
+  for (const char* dir : {"configs/ablation", "configs/step"}) {
+    for (const auto& e : fs::directory_iterator(fs::path(WBMO_SOURCE_DIR) / dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      ++n;
+      const task::LiftBoxConfig c = task::LoadLiftBoxConfig(e.path());
+      EXPECT_FALSE(LoadCampaign(e.path()).spec.algorithms.empty()) << e.path();
+      EXPECT_EQ(c.file, base.file) << e.path();  // the experiment of the base
+      if (e.path().stem() == "today") {
+        EXPECT_FALSE(c.directional_margins);
+        EXPECT_FALSE(c.count_limit_torques);
+        EXPECT_FALSE(c.rollout.payload_in_com);
+        EXPECT_GT(c.rollout.fall.max_waist_tilt, 0.7);
+        EXPECT_EQ(c.retargeting.hands_frame, retarget::HandsFrame::kFloor);
+        EXPECT_FALSE(c.overrides.empty());
+      }
+    }
+  }
+  EXPECT_GE(n, 9);
+  EXPECT_TRUE(base.directional_margins);
+  EXPECT_TRUE(base.count_limit_torques);
+  EXPECT_TRUE(base.rollout.payload_in_com);
+  EXPECT_EQ(base.rollout.fall.max_waist_tilt, 0.0);
+  EXPECT_EQ(base.retargeting.hands_frame, retarget::HandsFrame::kPelvis);
+}
+
 TEST(LiftBoxSource, ConfigsCarryAValidCampaignSection) {
-  for (const char* name : {"lift_box.yaml", "quick.yaml", "ccmaes_sigma_0.02.yaml"}) {
+  for (const char* name : {"lift_box.yaml", "quick.yaml"}) {
     const fs::path file = fs::path(WBMO_SOURCE_DIR) / "configs" / name;
-    if (!fs::exists(file)) continue;
     const LoadedCampaign c = LoadCampaign(file);
     std::vector<std::string> algs;
     for (const auto& a : c.spec.algorithms) algs.push_back(a.name);
-    if (std::string(name) == "ccmaes_sigma_0.02.yaml") {  // the step-size sensitivity run
-      EXPECT_EQ(algs, (std::vector<std::string>{"ccmaes"}));
-      EXPECT_DOUBLE_EQ(*c.spec.Algorithm("ccmaes").initial_step, 0.02);
-      continue;
-    }
     EXPECT_EQ(algs, (std::vector<std::string>{"ags", "cobyla", "ccmaes"})) << name;
     if (std::string(name) == "lift_box.yaml") {  // the paper's budgets (Section IV-B)
       EXPECT_EQ(c.spec.Algorithm("ags").budget, 2000);

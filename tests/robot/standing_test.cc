@@ -46,7 +46,7 @@ TEST(Standing, FallsWithoutActuation) {
 struct SquatTargets {
   double hand_x = 0.20, hand_y = 0.09, hand_z = 0.25;  // m, world
   double com_x = 0.0;                                  // m
-  double waist_drop = 0.15;                            // m below home
+  double waist_height = 0.467;                         // m, world (0.15 m below straight legs)
 };
 
 Eigen::VectorXd SolveSquatReach(const RobotModel& model, const SquatTargets& t) {
@@ -59,7 +59,7 @@ Eigen::VectorXd SolveSquatReach(const RobotModel& model, const SquatTargets& t) 
   const int lh = model.FrameId("left_hand"), rh = model.FrameId("right_hand");
   const int waist = model.FrameId("waist");
   const Eigen::Isometry3d X_lf = FramePose(model, data, lf), X_rf = FramePose(model, data, rf);
-  const double waist_z = FramePose(model, data, waist).translation().z() - t.waist_drop;
+  const double waist_z = t.waist_height;
   // Start from a hand-chosen crouch (deep knees, torso forward, arms forward) so the
   // clamped iteration does not settle in a straight-legged stoop.
   const std::map<std::string, double> guess = {{"hip_pitch", 1.3},       {"knee", -1.6},
@@ -168,8 +168,8 @@ TEST(SquatReach, PostureExistsWithinLimitsOnFlatFeet) {
     EXPECT_GE(q[j.qpos_adr], j.lower) << j.name;
     EXPECT_LE(q[j.qpos_adr], j.upper) << j.name;
   }
-  // Waist about 15 cm down.
-  EXPECT_NEAR(home.waist.z() - s.waist.z(), 0.15, 0.03);
+  // Waist at the squat-reach height, 0.15 m below the straight-leg height.
+  EXPECT_NEAR(s.waist.z(), 0.467, 0.03);
 
   std::string joints;
   for (const Joint& j : model.joints()) joints += fmt::format("{}={:.3f} ", j.name, q[j.qpos_adr]);

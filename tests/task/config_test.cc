@@ -138,7 +138,7 @@ TEST(LiftBoxConfig, QuickConfigIsTheSameExperiment) {
   EXPECT_NE(std::string(a.c_str()), std::string(b.c_str()));  // only the budgets differ
 }
 
-TEST(LiftBoxConfig, VariantMayOnlyOverrideTheCampaign) {
+TEST(LiftBoxConfig, VariantChangesOnlyTheCampaignAndItsNamedOverrides) {
   const fs::path dir = fs::temp_directory_path() / ("wbmo_variant_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const auto variant = [&](const std::string& text) {
@@ -160,6 +160,19 @@ TEST(LiftBoxConfig, VariantMayOnlyOverrideTheCampaign) {
   std::ofstream(dir / "first.yaml") << "base: " << base << "\noptimization: {}\n";
   EXPECT_THAT(variant("base: first.yaml\noptimization: {}\n"),
               HasSubstr("must be a whole experiment"));
+  // An ablation's overrides name keys of the base; the parent of a new key must exist.
+  EXPECT_THAT(variant("base: " + base + "\noverrides: {nosuch.key: 1}\noptimization: {}\n"),
+              HasSubstr("overrides.nosuch.key: the base has no key 'nosuch'"));
+  EXPECT_THAT(variant("base: " + base + "\noverrides: {payload.mass: -1}\noptimization: {}\n"),
+              HasSubstr("payload.mass"));  // the overridden value is validated as the base's
+  EXPECT_EQ(variant("base: " + base + "\noverrides: {payload.mass: 2}\noptimization: {}\n"),
+            "no error");
+  std::ofstream(dir / "variant.yaml")
+      << "base: " << base << "\noverrides: {payload.mass: 2}\noptimization: {}\n";
+  const LiftBoxConfig changed = LoadLiftBoxConfig(dir / "variant.yaml");
+  EXPECT_EQ(changed.rollout.payload_mass, 2.0);
+  EXPECT_THAT(changed.overrides, HasSubstr("payload.mass: 2"));
+  EXPECT_EQ(LoadLiftBoxConfig(kConfig).rollout.payload_mass, 1.0);
   fs::remove_all(dir);
 }
 
