@@ -99,11 +99,17 @@ def main():
             for jn in joints:
                 c = "tau:" + side + jn
                 if c in col:
-                    ax.plot(t, col[c], lw=1.1, color=f"C{k % 10}", label=side + jn)
+                    # The joint's effort: actuator torque plus the torque of its joint-limit
+                    # stop (what Eq. 13 counts, task/lift_box.h); the actuator's alone dashed.
+                    lim = col.get("tau_limit:" + side + jn)
+                    effort = col[c] if lim is None else [a + b for a, b in zip(col[c], lim)]
+                    ax.plot(t, effort, lw=1.1, color=f"C{k % 10}", label=side + jn)
+                    if lim is not None and any(abs(v) > 1e-9 for v in lim):
+                        ax.plot(t, col[c], lw=0.7, ls="--", color=f"C{k % 10}")
                     k += 1
         if grasp_t is not None:
             ax.axvline(grasp_t, color="k", lw=0.6, alpha=0.5, label="grasp")
-        ax.set_title(f"torques: {name}")
+        ax.set_title(f"torques: {name} (dashed: actuator only)")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("[N m]")
         if k:
