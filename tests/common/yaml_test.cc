@@ -59,6 +59,54 @@ TEST(YamlMap, RejectsNonFiniteNumbers) {
   EXPECT_THAT(ErrorOf([&] { y.Get<double>("b"); }), HasSubstr("expected a number"));
 }
 
+// Issue #12: the first of two equal keys used to win silently, in every config loader.
+TEST(YamlMap, RejectsDuplicateKeysNamingBothLines) {
+  EXPECT_THAT(ErrorOf([] { YamlMap::LoadString("a: 1\nb: 2\na: 3\n", "dup.yaml"); }),
+              HasSubstr("dup.yaml:3: a: duplicate key (first at line 1)"));
+  EXPECT_THAT(ErrorOf([] {
+                YamlMap::LoadString("rollout:\n  duration: 4.0\n  hold: 1\n  duration: 40\n",
+                                    "cfg.yaml");
+              }),
+              HasSubstr("cfg.yaml:4: rollout.duration: duplicate key (first at line 2)"));
+  // Inside a flow mapping inside a list.
+  EXPECT_THAT(ErrorOf([] {
+                YamlMap::LoadString(
+                    "algos:\n  - {name: ags}\n  - {name: x, budget: 1, budget: 2}\n", "a.yaml");
+              }),
+              HasSubstr("a.yaml:3: algos[1].budget: duplicate key (first at line 3)"));
+  // Equal keys in different mappings are fine.
+  EXPECT_NO_THROW(YamlMap::LoadString("a: {x: 1}\nb: {x: 2}\n", "ok.yaml"));
+}
+
+TEST(YamlMap, DeepNestingNamesFileAndSaysWhy) {
+  const std::string deep = "a: " + std::string(5000, '[') + std::string(5000, ']') + "\n";
+  const std::string err = ErrorOf([&] { YamlMap::LoadString(deep, "deep.yaml"); });
+  EXPECT_THAT(err, HasSubstr("deep.yaml:1: "));
+  EXPECT_THAT(err, HasSubstr("nested deeper than"));
+  EXPECT_THAT(err, ::testing::Not(HasSubstr("bad file")));
+}
+
+TEST(YamlMap, ADirectoryOrAnEmptyFileIsNamedAsSuch) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_THAT(ErrorOf([&] { YamlMap::LoadFile(dir); }),
+              HasSubstr(": is a directory, expected a YAML file"));
+  EXPECT_THAT(ErrorOf([] { YamlMap::LoadString("", "empty.yaml"); }),
+              HasSubstr("empty.yaml:1: empty file: expected a YAML mapping"));
+  EXPECT_THAT(ErrorOf([] { YamlMap::LoadString("\n- 1\n", "list.yaml"); }),
+              HasSubstr("list.yaml:2: expected a YAML mapping at the top level, got a list"));
+}
+
+TEST(YamlMap, LoadReferencedNamesTheKeyOfAMissingOrDirectoryPath) {
+  const std::string dir = ::testing::TempDir();
+  auto y = YamlMap::LoadString("base: " + dir + "\nother: /nonexistent/b.yaml\n", "v.yaml");
+  EXPECT_THAT(
+      ErrorOf([&] { y.LoadReferenced("base"); }),
+      HasSubstr("v.yaml:1: base: '" + std::filesystem::path(dir).lexically_normal().string() +
+                "' is a directory, expected a YAML file"));
+  EXPECT_THAT(ErrorOf([&] { y.LoadReferenced("other"); }),
+              HasSubstr("v.yaml:2: other: cannot open '/nonexistent/b.yaml'"));
+}
+
 TEST(Rng, SameSeedSameNumbersAndNormalMoments) {
   Rng a(42), b(42), c(43);
   double sum = 0, sq = 0;

@@ -1,7 +1,11 @@
 #include "wbmo/common/yaml.h"
 
+#include <yaml-cpp/depthguard.h>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace wbmo {
@@ -30,32 +34,77 @@ bool Convert(const YAML::Node& n, T* out) {
   return true;
 }
 
+int LineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+const char* KindOf(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsScalar()) return "a scalar";
+  if (n.IsNull()) return "nothing";
+  return "a mapping";
+}
+
+// Rejects a mapping that holds the same key twice (yaml-cpp keeps both and node[key] returns the
+// first, so the second would be ignored silently). Iterative: nesting depth is bounded only by
+// yaml-cpp's parser limit.
+void RejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
+  std::vector<std::pair<YAML::Node, std::string>> todo{{root, ""}};
+  while (!todo.empty()) {
+    const auto [node, path] = todo.back();
+    todo.pop_back();
+    auto join = [&path](const std::string& key) { return path.empty() ? key : path + "." + key; };
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        todo.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+    } else if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
+        const int line = LineOf(kv.first);
+        const auto [it, inserted] = first_line.emplace(key, line);
+        if (!inserted && kv.first.IsScalar())
+          wbmo::Fail({name, line, join(key)}, "duplicate key (first at line {})", it->second);
+        todo.emplace_back(kv.second, join(key));
+      }
+    }
+  }
+}
+
+YAML::Node Parse(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    wbmo::Fail({name, e.mark.line + 1, ""},
+               "YAML nested deeper than {} levels (the parser's limit); a config needs a few",
+               e.depth());
+  } catch (const YAML::Exception& e) {
+    wbmo::Fail({name, e.mark.line + 1, ""}, "YAML syntax error: {}", e.msg);
+  }
+  if (!root.IsMap()) {
+    if (root.IsNull() && text.find_first_not_of(" \t\r\n") == std::string::npos)
+      wbmo::Fail({name, 1, ""}, "empty file: expected a YAML mapping at the top level");
+    wbmo::Fail({name, std::max(1, LineOf(root)), ""},
+               "expected a YAML mapping at the top level, got {}", KindOf(root));
+  }
+  RejectDuplicateKeys(root, name);
+  return root;
+}
+
 }  // namespace
 
 YamlMap YamlMap::LoadFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    wbmo::Fail({file.string(), 0, ""}, "is a directory, expected a YAML file");
   std::ifstream in(file);
   if (!in) wbmo::Fail({file.string(), 0, ""}, "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    wbmo::Fail({file.string(), e.mark.line + 1, ""}, "YAML syntax error: {}", e.msg);
-  }
-  if (!root.IsMap()) wbmo::Fail({file.string(), 0, ""}, "expected a YAML mapping at the top level");
-  return YamlMap(root, file, "");
+  return YamlMap(Parse(ss.str(), file.string()), file, "");
 }
 
 YamlMap YamlMap::LoadString(const std::string& text, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    wbmo::Fail({name, e.mark.line + 1, ""}, "YAML syntax error: {}", e.msg);
-  }
-  if (!root.IsMap()) wbmo::Fail({name, 0, ""}, "expected a YAML mapping at the top level");
-  return YamlMap(root, name, "");
+  return YamlMap(Parse(text, name), name, "");
 }
 
 YamlMap::YamlMap(YAML::Node node, std::filesystem::path file, std::string path)
@@ -127,8 +176,7 @@ std::vector<T> YamlMap::GetList(const std::string& key, std::size_t size) const 
   std::vector<T> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     T value{};
-    if (!Convert(n[i], &value))
-      Fail(key, fmt::format("item {}: expected {}", i, TypeName<T>()));
+    if (!Convert(n[i], &value)) Fail(key, fmt::format("item {}: expected {}", i, TypeName<T>()));
     out.push_back(value);
   }
   return out;
@@ -161,6 +209,15 @@ std::filesystem::path YamlMap::GetPath(const std::string& key) const {
   std::filesystem::path p = Get<std::string>(key);
   if (p.is_relative()) p = file_.parent_path() / p;
   return p.lexically_normal();
+}
+
+YamlMap YamlMap::LoadReferenced(const std::string& key) const {
+  const std::filesystem::path p = GetPath(key);
+  std::error_code ec;
+  if (std::filesystem::is_directory(p, ec))
+    Fail(key, fmt::format("'{}' is a directory, expected a YAML file", p.string()));
+  if (!std::ifstream(p)) Fail(key, fmt::format("cannot open '{}'", p.string()));
+  return LoadFile(p);
 }
 
 void YamlMap::Finish() const {

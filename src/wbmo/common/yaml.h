@@ -51,6 +51,9 @@ class YamlMap {
 
   // A path value resolved against the directory of this file.
   std::filesystem::path GetPath(const std::string& key) const;
+  // Loads the YAML file a path value names (e.g. `base`, `manifest`). A missing, unreadable or
+  // directory path is reported at this key: "cfg.yaml:3: base: '...' is a directory, ...".
+  YamlMap LoadReferenced(const std::string& key) const;
 
   // Throws for every key present but never read.
   void Finish() const;

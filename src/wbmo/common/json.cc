@@ -1,0 +1,81 @@
+#include "wbmo/common/json.h"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "wbmo/common/error.h"
+
+namespace wbmo {
+namespace {
+
+// 1-based line of byte offset `byte` (1-based, as nlohmann reports it) in `text`.
+int LineOfByte(const std::string& text, std::size_t byte) {
+  const std::size_t end = std::min(text.size(), byte > 0 ? byte - 1 : 0);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at line 1,
+// column 2: " prefix (the line is in our context).
+std::string Reason(const std::string& what) {
+  std::string s = what;
+  const auto bracket = s.find("] ");
+  if (s.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos)
+    s = s.substr(bracket + 2);
+  const auto colon = s.find(": ");
+  if (s.rfind("parse error", 0) == 0 && colon != std::string::npos) s = s.substr(colon + 2);
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json ParseJson(const std::string& text, const std::string& name) {
+  // Keys seen in each open object, to reject a key given twice.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
+        duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text, check);
+  } catch (const nlohmann::json::parse_error& e) {
+    Fail({name, LineOfByte(text, e.byte), ""}, "invalid JSON: {}", Reason(e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // "number overflow parsing '1e309'": find the number's line.
+    const std::string what = e.what();
+    const auto q1 = what.find('\''), q2 = what.rfind('\'');
+    int line = 0;
+    if (q1 != std::string::npos && q2 > q1) {
+      const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
+      if (at != std::string::npos) line = LineOfByte(text, at + 1);
+    }
+    Fail({name, line, ""}, "invalid JSON: {} (not a finite double)", Reason(what));
+  } catch (const nlohmann::json::exception& e) {
+    Fail({name, 0, ""}, "invalid JSON: {}", Reason(e.what()));
+  }
+  if (!duplicate.empty()) Fail({name, 0, duplicate}, "duplicate key (given twice in one object)");
+  return j;
+}
+
+nlohmann::json LoadJsonFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    Fail({file.string(), 0, ""}, "is a directory, expected a JSON file");
+  std::ifstream in(file);
+  if (!in) Fail({file.string(), 0, ""}, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseJson(ss.str(), file.string());
+}
+
+}  // namespace wbmo
