@@ -1,5 +1,6 @@
 #include "wbmo/mocap/bvh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -13,6 +14,12 @@ namespace wbmo::mocap {
 namespace {
 
 enum class Channel { kXpos, kYpos, kZpos, kXrot, kYrot, kZrot };
+
+const char* ChannelName(Channel c) {
+  static const char* kNames[] = {"Xposition", "Yposition", "Zposition",
+                                 "Xrotation", "Yrotation", "Zrotation"};
+  return kNames[static_cast<int>(c)];
+}
 
 struct BvhJoint {
   std::string name;
@@ -65,7 +72,7 @@ class Lexer {
 };
 
 [[noreturn]] void FailAt(const Lexer& lex, int line, const std::string& what) {
-  throw Error({lex.file(), line, ""}, what);
+  throw Error({lex.file(), std::max(1, line), ""}, what);
 }
 
 Tok Require(Lexer& lex, const char* what) {
@@ -91,9 +98,14 @@ Vec3 ParseOffset(Lexer& lex, const std::string& joint) {
   return o;
 }
 
-// Parses a ROOT/JOINT block after its name token; returns the joint index.
+// Parses a ROOT/JOINT block after its name token; returns the joint index. `depth` is 1 for
+// the ROOT; deeper than kMaxBvhDepth is an error (the recursion stays bounded).
 int ParseJoint(Lexer& lex, std::vector<BvhJoint>* joints, const std::string& name, int parent,
-               int line) {
+               int line, int depth) {
+  if (depth > kMaxBvhDepth)
+    FailAt(lex, line,
+           fmt::format("joint '{}': nested deeper than {} levels (a human skeleton has about 10)",
+                       name, kMaxBvhDepth));
   const int index = static_cast<int>(joints->size());
   joints->push_back({});
   (*joints)[index].name = name;
@@ -145,7 +157,7 @@ int ParseJoint(Lexer& lex, std::vector<BvhJoint>* joints, const std::string& nam
       j.have_channels = true;
     } else if (t.text == "JOINT") {
       const Tok n = Require(lex, "a joint name");
-      ParseJoint(lex, joints, n.text, index, t.line);
+      ParseJoint(lex, joints, n.text, index, t.line, depth + 1);
     } else if (t.text == "End") {
       const Tok site = Require(lex, "'Site'");
       if (site.text != "Site") FailAt(lex, site.line, "expected 'End Site'");
@@ -209,7 +221,7 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
   t = Require(lex, "ROOT");
   if (t.text != "ROOT") FailAt(lex, t.line, fmt::format("expected ROOT, got '{}'", t.text));
   const Tok root_name = Require(lex, "the root joint name");
-  ParseJoint(lex, &joints, root_name.text, -1, t.line);
+  ParseJoint(lex, &joints, root_name.text, -1, t.line, 1);
   t = lex.Next();
   if (t.text == "ROOT") FailAt(lex, t.line, "more than one ROOT: not supported");
   if (t.text != "MOTION")
@@ -242,18 +254,29 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
   const std::string nstr = ValueAfter(line, "Frames:");
   char* end = nullptr;
   const long nframes = std::strtol(nstr.c_str(), &end, 10);
-  if (nstr.empty() || *end != '\0' || nframes <= 0)
-    FailAt(lex, lineno, fmt::format("Frames: expected a positive integer, got '{}'", nstr));
+  if (nstr.empty() || *end != '\0' || nframes <= 0 || nframes > kMaxBvhFrames)
+    FailAt(
+        lex, lineno,
+        fmt::format("Frames: expected a positive integer up to {}, got '{}'", kMaxBvhFrames, nstr));
   if (!next_line() || line.find("Frame Time:") == std::string::npos)
     FailAt(lex, lineno, "expected 'Frame Time: <seconds>' after Frames");
   const std::string dts = ValueAfter(line, "Frame Time:");
   const double dt = std::strtod(dts.c_str(), &end);
-  if (dts.empty() || *end != '\0' || !std::isfinite(dt) || dt <= 0.0)
+  const double min_dt = 1.0 / kMaxFrameRate;
+  if (dts.empty() || *end != '\0' || !(dt >= min_dt && dt <= 1.0))
     FailAt(lex, lineno,
-           fmt::format("Frame Time: expected a positive number of seconds, got '{}'", dts));
+           fmt::format("Frame Time: expected a positive number of seconds in [{:g}, 1] (at most "
+                       "{:g} frames/s, at least 1), got '{}'",
+                       min_dt, kMaxFrameRate, dts));
+
+  // Joint and channel of each value of a frame line (for the range checks).
+  std::vector<std::pair<int, Channel>> value_channel;
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    for (Channel c : joints[j].channels) value_channel.emplace_back(static_cast<int>(j), c);
 
   std::vector<double> values;
-  values.reserve(static_cast<std::size_t>(nframes) * values_per_frame);
+  values.reserve(static_cast<std::size_t>(std::min(nframes, 100000L)) * values_per_frame);
+  std::vector<int> frame_lines;
   long read = 0;
   while (next_line()) {
     if (read == nframes)
@@ -270,6 +293,15 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
       FailAt(lex, lineno,
              fmt::format("frame {}: expected {} values (one per channel), got {}", read + 1,
                          values_per_frame, n));
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto [j, c] = value_channel[k];
+      const double x = values[before + k];
+      if (c >= Channel::kXrot && std::abs(x) > kMaxBvhAngle)
+        FailAt(lex, lineno,
+               fmt::format("frame {}: value {} ({} {}) is {:g} degrees, outside +-{:g} (10 turns)",
+                           read + 1, k + 1, joints[j].name, ChannelName(c), x, kMaxBvhAngle));
+    }
+    frame_lines.push_back(lineno);
     ++read;
   }
   if (read < nframes)
@@ -317,7 +349,8 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
   rec.orientation.assign(J, Eigen::Matrix4Xd(4, F));
   std::vector<Mat3> Rg(J);
   std::vector<Vec3> pg(J);
-  for (int f = 0; f < F; ++f) {
+  // Every frame, the dropped one too, is checked; f < 0 is the dropped frame.
+  for (int f = -first; f < F; ++f) {
     const double* v = values.data() + static_cast<std::size_t>(f + first) * values_per_frame;
     for (int j = 0; j < J; ++j) {
       const BvhJoint& bj = joints[j];
@@ -346,7 +379,15 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
         Rg[j] = Rg[bj.parent] * R;
         pg[j] = pg[bj.parent] + Rg[bj.parent] * tr;
       }
-      rec.position[j].col(f) = scale * (C * pg[j]);
+      const Vec3 p_W = scale * (C * pg[j]);
+      const double distance = p_W.stableNorm();
+      if (!(distance <= kMaxDistance))
+        FailAt(lex, frame_lines[static_cast<std::size_t>(f + first)],
+               fmt::format("frame {}: joint '{}' is {:.3g} m from the origin (at most {:g} m; "
+                           "check the values and the unit, --scale)",
+                           f + first + 1, bj.name, distance, kMaxDistance));
+      if (f < 0) continue;
+      rec.position[j].col(f) = p_W;
       const Quat q(C * Rg[j] * C.transpose());
       rec.orientation[j].col(f) << q.w(), q.x(), q.y(), q.z();
     }

@@ -30,6 +30,13 @@ namespace wbmo::mocap {
 
 inline constexpr double kCmuUnit = 0.0254 / 0.45;  // m per CMU BVH unit (~0.0564)
 
+// Plausible ranges of a BVH file (issue #12); anything outside is an error naming the line.
+// Frame Time is in [1 / kMaxFrameRate, 1] s; every joint stays within kMaxDistance (100 m) of
+// the origin in every frame (after `scale`); rotations are within +-kMaxBvhAngle degrees.
+inline constexpr int kMaxBvhDepth = 256;         // ROOT = level 1
+inline constexpr long kMaxBvhFrames = 10000000;  // "Frames: N", N <= this
+inline constexpr double kMaxBvhAngle = 3600.0;   // degrees (10 turns)
+
 struct BvhOptions {
   double scale = 0.0;            // m per file unit; 0 = automatic (see above)
   std::string up_axis = "auto";  // "Y", "Z" or "auto" (= Y, the BVH convention)
@@ -39,7 +46,8 @@ struct BvhOptions {
 
 // Throws wbmo::Error naming the file and line: truncated files, a joint without
 // CHANNELS, unknown channels, a frame line with the wrong number of values, NaN/inf,
-// a bad Frames / Frame Time line.
+// a bad Frames / Frame Time line, a value outside the ranges above, nesting deeper than
+// kMaxBvhDepth.
 Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options = {});
 
 }  // namespace wbmo::mocap

@@ -1,8 +1,10 @@
 #include "wbmo/mocap/mvnx.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/numbers.h"
@@ -15,9 +17,9 @@ namespace {
 using Token = XmlReader::Token;
 
 // Parses the text of the current element into `out`, demanding `expected` values
-// (any of `expected` when several are allowed).
-void ReadNumbers(XmlReader& xml, std::vector<double>* out, std::vector<std::size_t> expected,
-                 const std::string& frame_label) {
+// (any of `expected` when several are allowed); returns where the element starts.
+ErrorContext ReadNumbers(XmlReader& xml, std::vector<double>* out,
+                         std::vector<std::size_t> expected, const std::string& frame_label) {
   const ErrorContext where = xml.Where();
   const std::string element = xml.name();
   const std::string text = xml.ReadText();
@@ -29,21 +31,52 @@ void ReadNumbers(XmlReader& xml, std::vector<double>* out, std::vector<std::size
          r.not_finite ? "not finite" : "not a number", r.bad_token);
   const std::size_t n = out->size() - before;
   for (std::size_t e : expected)
-    if (n == e) return;
+    if (n == e) return where;
   std::string want;
   for (std::size_t i = 0; i < expected.size(); ++i)
     want += (i ? " or " : "") + std::to_string(expected[i]);
   Fail(where, "expected {} values{}, got {}", want, in_frame, n);
 }
 
-double ParsePositive(const XmlReader& xml, const std::string& key) {
+// A number attribute; nullopt when absent.
+std::optional<double> NumberAttribute(const XmlReader& xml, const std::string& key,
+                                      const char* expected) {
   const std::string* v = xml.Attribute(key);
-  if (!v) Fail(xml.Where(), "missing attribute '{}'", key);
+  if (!v) return std::nullopt;
   char* end = nullptr;
   const double x = std::strtod(v->c_str(), &end);
-  if (v->empty() || *end != '\0' || !std::isfinite(x) || x <= 0.0)
-    Fail(xml.Where(), "attribute {}=\"{}\": expected a positive number", key, *v);
+  if (v->empty() || *end != '\0' || !std::isfinite(x))
+    Fail(xml.Where(), "attribute {}=\"{}\": expected {}", key, *v, expected);
   return x;
+}
+
+double ParseFrameRate(const XmlReader& xml) {
+  const char* expected = "a number of Hz in (0, 1000]";
+  const std::optional<double> hz = NumberAttribute(xml, "frameRate", expected);
+  if (!hz) Fail(xml.Where(), "missing attribute 'frameRate'");
+  if (!(*hz > 0.0 && *hz <= kMaxFrameRate))
+    Fail(xml.Where(), "attribute frameRate=\"{}\": expected {}", *xml.Attribute("frameRate"),
+         expected);
+  return *hz;
+}
+
+// segmentCount="N" (optional): a non-negative integer; -1 when absent.
+long SegmentCountAttribute(const XmlReader& xml) {
+  const char* expected = "a non-negative integer";
+  const std::optional<double> n = NumberAttribute(xml, "segmentCount", expected);
+  if (!n) return -1;
+  if (*n < 0 || *n != std::floor(*n) || *n > 1e6)
+    Fail(xml.Where(), "attribute segmentCount=\"{}\": expected {}", *xml.Attribute("segmentCount"),
+         expected);
+  return static_cast<long>(*n);
+}
+
+// A 3-vector within kMaxDistance of the origin, else an error at `where`.
+void RequireNear(const ErrorContext& where, const double* v, const std::string& what,
+                 const char* from = "the origin") {
+  const double d = Vec3(v[0], v[1], v[2]).stableNorm();
+  if (!(d <= kMaxDistance))
+    Fail(where, "{} is {:.3g} m from {} (at most {:g} m)", what, d, from, kMaxDistance);
 }
 
 struct Builder {
@@ -55,6 +88,7 @@ struct Builder {
   std::map<std::string, int> skipped_types;
   int com_frames = 0;
   int frames_line = 0;
+  std::optional<double> last_time;  // ms, of the last normal frame
 };
 
 void ReadSegments(XmlReader& xml, Builder* b) {
@@ -69,8 +103,14 @@ void ReadSegments(XmlReader& xml, Builder* b) {
     seg.name = *label;
     if (b->rec.FindSegment(seg.name) >= 0)
       Fail(xml.Where(), "duplicate segment label '{}'", seg.name);
-    const std::string* id = xml.Attribute("id");
-    seg.id = id ? std::atoi(id->c_str()) : static_cast<int>(b->rec.segments.size()) + 1;
+    seg.id = static_cast<int>(b->rec.segments.size()) + 1;
+    if (const std::string* id = xml.Attribute("id")) {
+      char* end = nullptr;
+      const long v = std::strtol(id->c_str(), &end, 10);
+      if (id->empty() || *end != '\0' || v < 1 || v > 1000000)
+        Fail(xml.Where(), "attribute id=\"{}\": expected a positive integer", *id);
+      seg.id = static_cast<int>(v);
+    }
     while (xml.Next() == Token::kStart) {
       if (xml.name() != "points") {
         xml.Skip();
@@ -92,7 +132,8 @@ void ReadSegments(XmlReader& xml, Builder* b) {
             continue;
           }
           std::vector<double> v;
-          ReadNumbers(xml, &v, {3}, "");
+          const ErrorContext at = ReadNumbers(xml, &v, {3}, "");
+          RequireNear(at, v.data(), "point '" + pt.name + "'", "its segment's origin");
           pt.offset = Vec3(v[0], v[1], v[2]);
           have_pos = true;
         }
@@ -141,17 +182,38 @@ void ReadFrame(XmlReader& xml, Builder* b) {
   if (S == 0) Fail(xml.Where(), "frame before any <segments> definition");
   const std::string label = fmt::format("frame index={}", index ? *index : "?");
   const ErrorContext frame_where = xml.Where();
+  // Times (ms) of the normal frames strictly increase: a repeated or reordered frame is an error.
+  if (const std::optional<double> time = NumberAttribute(xml, "time", "a finite number of ms")) {
+    if (b->last_time && !(*time > *b->last_time))
+      Fail(frame_where,
+           "{}: time {:g} ms is not after the previous frame's {:g} ms (times must "
+           "strictly increase)",
+           label, *time, *b->last_time);
+    b->last_time = time;
+  }
   bool have_ori = false, have_pos = false, have_com = false;
   while (xml.Next() == Token::kStart) {
     if (xml.name() == "orientation") {
-      ReadNumbers(xml, &b->ori, {4 * S}, label);
+      const std::size_t first = b->ori.size();
+      const ErrorContext at = ReadNumbers(xml, &b->ori, {4 * S}, label);
+      for (std::size_t s = 0; s < S; ++s) {
+        const double n = Eigen::Map<const Eigen::Vector4d>(&b->ori[first + 4 * s]).stableNorm();
+        if (!(std::abs(n - 1.0) <= 1e-3))
+          Fail(at, "segment '{}', frame {}: orientation is not a unit quaternion (norm {})",
+               b->rec.segments[s].name, b->frames, n);
+      }
       have_ori = true;
     } else if (xml.name() == "position") {
-      ReadNumbers(xml, &b->pos, {3 * S}, label);
+      const std::size_t first = b->pos.size();
+      const ErrorContext at = ReadNumbers(xml, &b->pos, {3 * S}, label);
+      for (std::size_t s = 0; s < S; ++s)
+        RequireNear(at, &b->pos[first + 3 * s],
+                    fmt::format("segment '{}' in {}", b->rec.segments[s].name, label));
       have_pos = true;
     } else if (xml.name() == "centerOfMass") {
       std::vector<double> v;
-      ReadNumbers(xml, &v, {3, 9}, label);
+      const ErrorContext at = ReadNumbers(xml, &v, {3, 9}, label);
+      RequireNear(at, v.data(), "the centre of mass in " + label);
       b->com.insert(b->com.end(), v.begin(), v.begin() + 3);
       have_com = true;
     } else {
@@ -169,6 +231,9 @@ void ReadFrame(XmlReader& xml, Builder* b) {
 
 void ReadFrames(XmlReader& xml, Builder* b) {
   b->frames_line = xml.line();
+  const long count = SegmentCountAttribute(xml);
+  if (count >= 0 && static_cast<std::size_t>(count) != b->rec.segments.size())
+    Fail(xml.Where(), "segmentCount=\"{}\" but <segments> holds {}", count, b->rec.segments.size());
   while (xml.Next() == Token::kStart) {
     if (xml.name() != "frame") {
       xml.Skip();
@@ -185,8 +250,12 @@ Recording ReadMvnx(const std::filesystem::path& file) {
   Builder b;
   b.rec.source = file;
   b.rec.format = "mvnx";
-  if (xml.Next() != Token::kStart)
-    Fail({file.string(), xml.line(), ""}, "empty file: expected an <mvnx> root element");
+  if (xml.Next() != Token::kStart) {
+    std::error_code ec;
+    const bool empty = std::filesystem::file_size(file, ec) == 0;
+    Fail({file.string(), std::max(1, xml.line()), ""}, "{}: expected an <mvnx> root element",
+         empty ? "empty file" : "no XML element (not an MVNX file?)");
+  }
   if (xml.name() != "mvnx")
     Fail(xml.Where(), "not an MVNX file: the root element is <{}>, expected <mvnx>", xml.name());
   const std::string* version = xml.Attribute("version");
@@ -203,7 +272,9 @@ Recording ReadMvnx(const std::filesystem::path& file) {
     if (have_subject) Fail(xml.Where(), "more than one <subject>: not supported");
     have_subject = true;
     root_where = xml.Where();
-    b.rec.frame_rate = ParsePositive(xml, "frameRate");
+    b.rec.frame_rate = ParseFrameRate(xml);
+    const long segment_count = SegmentCountAttribute(xml);
+    const ErrorContext subject_where = xml.Where();
     b.rec.file_frame_rate = b.rec.frame_rate;
     const std::string* label = xml.Attribute("label");
     b.rec.label = label ? *label : file.stem().string();
@@ -218,6 +289,9 @@ Recording ReadMvnx(const std::filesystem::path& file) {
         xml.Skip();
       }
     }
+    if (segment_count >= 0 && static_cast<std::size_t>(segment_count) != b.rec.segments.size())
+      Fail(subject_where, "segmentCount=\"{}\" but <segments> holds {}", segment_count,
+           b.rec.segments.size());
   }
   if (xml.Next() != Token::kEof) Fail(xml.Where(), "content after the </mvnx> root element");
   if (!have_subject) Fail(root_where, "no <subject> element");

@@ -95,8 +95,9 @@ Recording SliceRecording(const Recording& rec, int begin, int end) {
 
 void ValidateRecording(const Recording& rec) {
   const ErrorContext where{rec.source.string(), 0, ""};
-  if (!(rec.frame_rate > 0.0) || !std::isfinite(rec.frame_rate))
-    Fail(where, "frame rate must be a positive number, got {}", rec.frame_rate);
+  if (!(rec.frame_rate > 0.0 && rec.frame_rate <= kMaxFrameRate))
+    Fail(where, "frame rate must be a number of Hz in (0, {}], got {}", kMaxFrameRate,
+         rec.frame_rate);
   if (rec.segments.empty()) Fail(where, "recording has no segments");
   const std::size_t S = rec.segments.size();
   if (rec.position.size() != S || rec.orientation.size() != S)
@@ -110,6 +111,10 @@ void ValidateRecording(const Recording& rec) {
       Fail(where, "segment '{}' has {} positions and {} orientations, expected {} frames", name,
            rec.position[s].cols(), rec.orientation[s].cols(), F);
     if (!rec.position[s].allFinite()) Fail(where, "segment '{}': non-finite position", name);
+    for (Eigen::Index f = 0; f < F; ++f)
+      if (!(rec.position[s].col(f).stableNorm() <= kMaxDistance))
+        Fail(where, "segment '{}', frame {}: position {:.3g} m from the origin (at most {} m)",
+             name, f, rec.position[s].col(f).stableNorm(), kMaxDistance);
     for (Eigen::Index f = 0; f < F; ++f) {
       const double n = rec.orientation[s].col(f).norm();
       if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
@@ -123,6 +128,10 @@ void ValidateRecording(const Recording& rec) {
   if (rec.has_com() && rec.com.cols() != F)
     Fail(where, "centre of mass has {} frames, expected {}", rec.com.cols(), F);
   if (rec.has_com() && !rec.com.allFinite()) Fail(where, "non-finite centre of mass");
+  for (Eigen::Index f = 0; f < rec.com.cols(); ++f)
+    if (!(rec.com.col(f).stableNorm() <= kMaxDistance))
+      Fail(where, "frame {}: centre of mass {:.3g} m from the origin (at most {} m)", f,
+           rec.com.col(f).stableNorm(), kMaxDistance);
 }
 
 }  // namespace wbmo::mocap

@@ -87,8 +87,11 @@ Quat SegmentOrientation(const Recording& rec, int segment, int frame);
 // the CoM of the recording (R a rotation matrix).
 void TransformRecording(Recording* rec, const Mat3& R, const Vec3& t);
 
-// Largest frame rate OverrideFrameRate accepts, Hz.
+// Largest frame rate OverrideFrameRate and the readers accept, Hz.
 inline constexpr double kMaxFrameRate = 1000.0;
+// Largest distance of a segment, point offset or centre of mass from the origin the readers
+// and ValidateRecording accept, m (a capture volume is a few metres; 1e308 is an error).
+inline constexpr double kMaxDistance = 100.0;
 
 // Times the frames at `hz` instead of the rate the file states, for a file whose stated
 // rate is wrong (e.g. captured at 60 Hz, labelled 120 Hz). Frames and poses stay as they
@@ -101,8 +104,9 @@ void OverrideFrameRate(Recording* rec, double hz, const ErrorContext& where);
 // Frames [begin, end] (inclusive) of `rec` as a new recording.
 Recording SliceRecording(const Recording& rec, int begin, int end);
 
-// Checks sizes (every segment 3 x F and 4 x F, com 3 x F or empty), finiteness and unit
-// quaternions; throws wbmo::Error naming the source. Readers call it before returning.
+// Checks sizes (every segment 3 x F and 4 x F, com 3 x F or empty), finiteness, positions and
+// CoM within kMaxDistance, a frame rate in (0, kMaxFrameRate] and unit quaternions; throws
+// wbmo::Error naming the source. Readers call it before returning.
 void ValidateRecording(const Recording& rec);
 
 }  // namespace wbmo::mocap

@@ -148,8 +148,16 @@ XmlReader::Token XmlReader::Next() {
     return Token::kEnd;
   }
   for (;;) {
+    // Text outside ReadText() is skipped, but its entities must still be defined.
     int c = Get();
-    while (c >= 0 && c != '<') c = Get();
+    std::string ignored;
+    while (c >= 0 && c != '<') {
+      if (c == '&') {
+        DecodeEntity(&ignored);
+        ignored.clear();
+      }
+      c = Get();
+    }
     if (c < 0) {
       if (!open_.empty())
         throw Error({file_.string(), line_, "<" + open_.back().first + ">"},
