@@ -132,6 +132,42 @@ INSTANTIATE_TEST_SUITE_P(
       return n.substr(0, n.find('.'));
     });
 
+// Issue #12: finite is not enough. sigma_w[0][0] = 1e308 used to load, and `promp sample`
+// then wrote -nan rows with exit 0.
+std::string FromJsonError(const std::string& from, const std::string& to) {
+  std::string text = R"({"format": "wbmo-promp", "version": 1, "basis": {"n_bf": 2, "width": 0.1},)"
+                     R"( "trajectories": ["x"], "duration": 2, "n_demos": 3, "mu_w": [0.1, 0.2],)"
+                     R"( "sigma_w": [[1e-4, 0], [0, 1e-4]], "sigma_y": [1e-6]})";
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    FromJson(nlohmann::json::parse(text), "p.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ProMPIo, ValuesOutsideTheirPlausibleRangeAreRejected) {
+  EXPECT_EQ(FromJsonError("[[1e-4, 0]", "[[1e-4, 0]"), "no error");
+  EXPECT_THAT(FromJsonError("[[1e-4, 0]", "[[1e308, 0]"),
+              HasSubstr("p.json: sigma_w[0][0]: 1e+308 is outside [-10000, 10000]"));
+  EXPECT_THAT(FromJsonError("[0, 1e-4]]", "[0, 1e300]]"), HasSubstr("sigma_w[1][1]: 1e+300"));
+  EXPECT_THAT(FromJsonError("[0.1, 0.2]", "[1e308, 0.2]"),
+              HasSubstr("p.json: mu_w[0]: 1e+308 is outside [-1000, 1000]"));
+  EXPECT_THAT(FromJsonError("[1e-6]", "[1e308]"), HasSubstr("p.json: sigma_y[0]: 1e+308 is"));
+  EXPECT_THAT(FromJsonError("\"duration\": 2", "\"duration\": 1e308"),
+              HasSubstr("p.json: duration: expected > 0 s and <= 3600 s, got 1e+308"));
+  EXPECT_THAT(FromJsonError("\"width\": 0.1", "\"width\": 1e308"),
+              HasSubstr("p.json: basis.width: expected a width > 0 and <= 10, got 1e+308"));
+  EXPECT_THAT(FromJsonError("\"n_demos\": 3", "\"n_demos\": 1000000000000"),
+              HasSubstr("p.json: n_demos: expected 0..1000000, got 1000000000000"));
+  // A negative variance on the diagonal is named as such (not only "not PSD").
+  EXPECT_THAT(FromJsonError("[0, 1e-4]]", "[0, -1e-4]]"),
+              HasSubstr("p.json: sigma_w[1][1]: a variance must be >= 0, got -0.0001"));
+}
+
 TEST(ProMPIo, DemonstrationsShareTrajectories) {
   std::vector<fs::path> files;
   for (int i = 0; i < 3; ++i) {

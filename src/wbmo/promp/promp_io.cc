@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "wbmo/common/error.h"
+#include "wbmo/common/json.h"
 
 namespace wbmo::promp {
 namespace {
@@ -43,6 +44,16 @@ class JsonReader {
   long Integer(const json& v, const std::string& key) const {
     if (!v.is_number_integer()) Fail({source_, 0, key}, "expected an integer, got {}", Describe(v));
     return v.get<long>();
+  }
+
+  // A vector whose entries lie in [-limit, limit].
+  Vec Vector(const json& v, const std::string& key, Eigen::Index size, double limit) const {
+    const Vec out = Vector(v, key, size);
+    for (Eigen::Index i = 0; i < size; ++i)
+      if (std::abs(out[i]) > limit)
+        Fail({source_, 0, fmt::format("{}[{}]", key, i)}, "{:g} is outside [{:g}, {:g}]", out[i],
+             -limit, limit);
+    return out;
   }
 
   Vec Vector(const json& v, const std::string& key, Eigen::Index size) const {
@@ -118,7 +129,9 @@ ProMP FromJson(const nlohmann::json& j, const std::string& source) {
   if (n_bf < 1 || n_bf > Basis::kMaxSize)
     Fail({source, 0, "basis.n_bf"}, "expected 1..{}, got {}", Basis::kMaxSize, n_bf);
   const double width = basis_in.Number(basis_in.Require("width"), "basis.width");
-  if (!(width > 0.0)) Fail({source, 0, "basis.width"}, "expected a width > 0, got {}", width);
+  if (!(width > 0.0 && width <= kMaxWidth))
+    Fail({source, 0, "basis.width"}, "expected a width > 0 and <= {:g}, got {:g}", kMaxWidth,
+         width);
   try {
     basis_in.Finish();
   } catch (const Error& e) {
@@ -145,11 +158,13 @@ ProMP FromJson(const nlohmann::json& j, const std::string& source) {
   const Eigen::Index k = dims * n_bf;
 
   const double duration = in.Number("duration");
-  if (!(duration > 0.0)) Fail({source, 0, "duration"}, "expected > 0 s, got {}", duration);
+  if (!(duration > 0.0 && duration <= kMaxDuration))
+    Fail({source, 0, "duration"}, "expected > 0 s and <= {:g} s, got {:g}", kMaxDuration, duration);
   const long n_demos = in.Integer(in.Require("n_demos"), "n_demos");
-  if (n_demos < 0) Fail({source, 0, "n_demos"}, "expected >= 0, got {}", n_demos);
+  if (n_demos < 0 || n_demos > kMaxDemos)
+    Fail({source, 0, "n_demos"}, "expected 0..{}, got {}", kMaxDemos, n_demos);
 
-  const Vec mu = in.Vector(in.Require("mu_w"), "mu_w", k);
+  const Vec mu = in.Vector(in.Require("mu_w"), "mu_w", k, kMaxWeight);
 
   const json& sj = in.Require("sigma_w");
   if (!sj.is_array() || static_cast<Eigen::Index>(sj.size()) != k)
@@ -158,7 +173,12 @@ ProMP FromJson(const nlohmann::json& j, const std::string& source) {
   Mat sigma(k, k);
   for (Eigen::Index r = 0; r < k; ++r)
     sigma.row(r) =
-        in.Vector(sj[static_cast<std::size_t>(r)], fmt::format("sigma_w[{}]", r), k).transpose();
+        in.Vector(sj[static_cast<std::size_t>(r)], fmt::format("sigma_w[{}]", r), k, kMaxVariance)
+            .transpose();
+  for (Eigen::Index r = 0; r < k; ++r)
+    if (sigma(r, r) < 0.0)
+      Fail({source, 0, fmt::format("sigma_w[{}][{}]", r, r)}, "a variance must be >= 0, got {:g}",
+           sigma(r, r));
   const double scale = std::max(1.0, sigma.cwiseAbs().maxCoeff());
   for (Eigen::Index r = 0; r < k; ++r)
     for (Eigen::Index c = 0; c < r; ++c)
@@ -170,7 +190,7 @@ ProMP FromJson(const nlohmann::json& j, const std::string& source) {
     Fail({source, 0, "sigma_w"}, "not positive semi-definite (smallest eigenvalue {})",
          eig.minCoeff());
 
-  const Vec sigma_y = in.Vector(in.Require("sigma_y"), "sigma_y", dims);
+  const Vec sigma_y = in.Vector(in.Require("sigma_y"), "sigma_y", dims, kMaxVariance);
   for (Eigen::Index d = 0; d < dims; ++d)
     if (sigma_y[d] < 0.0)
       Fail({source, 0, fmt::format("sigma_y[{}]", d)}, "expected a variance >= 0, got {}",
@@ -187,17 +207,7 @@ void SaveProMP(const std::filesystem::path& file, const ProMP& promp) {
 }
 
 ProMP LoadProMP(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) Fail({file.string(), 0, ""}, "cannot open file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    Fail({file.string(), 0, ""}, "invalid JSON (byte {}): {}", e.byte, e.what());
-  } catch (const json::exception& e) {
-    Fail({file.string(), 0, ""}, "invalid JSON: {}", e.what());
-  }
-  return FromJson(j, file.string());
+  return FromJson(LoadJsonFile(file), file.string());
 }
 
 std::vector<std::string> TrajectoryColumns(const Table& table) {

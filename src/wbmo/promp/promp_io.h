@@ -14,7 +14,9 @@
 //   }
 // Loading rejects a malformed file with one wbmo::Error "file: key: what was expected"
 // (syntax, missing or unknown key, wrong type or size, non-finite value, asymmetric or
-// non-PSD covariance).
+// non-PSD covariance, a value outside its plausible range: |mu_w| <= kMaxWeight (m),
+// |sigma_w|, sigma_y <= kMaxVariance (m^2), duration <= kMaxDuration s, width <= kMaxWidth,
+// n_demos <= kMaxDemos).
 //
 // Demonstration CSV (wbmo::ReadCsv format, written by the retarget step):
 //   # duration: 3.2        required, s
@@ -35,6 +37,12 @@
 #include "wbmo/promp/promp.h"
 
 namespace wbmo::promp {
+
+inline constexpr double kMaxWeight = 1e3;     // m: trajectories are positions
+inline constexpr double kMaxVariance = 1e4;   // m^2: a standard deviation of 100 m
+inline constexpr double kMaxDuration = 3600;  // s
+inline constexpr double kMaxWidth = 10;       // h of Eq. 7, in phase^2 (default ~0.01)
+inline constexpr long kMaxDemos = 1000000;
 
 nlohmann::json ToJson(const ProMP& promp);
 // `source` names the file in error messages.
