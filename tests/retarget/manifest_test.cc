@@ -203,6 +203,11 @@ TEST(Manifest, BadManifestsAreClearErrors) {
        "duplicate or empty id 'a'"},
       {"missing.yaml", "demonstrations:\n  - {id: a, file: nowhere.bvh, group: bent}\n",
        "recording not found"},
+      // Issue #12: a folder used to pass as a recording of unknown format ''.
+      {"folder.yaml", "demonstrations:\n  - {id: a, file: " + clip + "/.., group: bent}\n",
+       "demonstrations[0].file: '"},
+      {"folder2.yaml", "demonstrations:\n  - {id: a, file: " + clip + "/.., group: bent}\n",
+       "' is a directory, expected a recording (.bvh, .mvnx)"},
       {"window.yaml",
        "demonstrations:\n  - {id: a, file: " + clip + ", group: bent, window: 3-4}\n",
        "window '3-4': expected auto, auto@T or T0:T1"},

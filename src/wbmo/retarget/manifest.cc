@@ -36,6 +36,9 @@ Manifest LoadManifest(const std::filesystem::path& file) {
       y.Fail("id", "duplicate or empty id '" + e.id + "'");
     e.file = y.GetPath("file");
     if (!std::filesystem::exists(e.file)) y.Fail("file", "recording not found: " + e.file.string());
+    if (std::filesystem::is_directory(e.file))
+      y.Fail("file",
+             "'" + e.file.string() + "' is a directory, expected a recording (.bvh, .mvnx)");
     e.window = y.Get<std::string>("window", std::string("auto"));
     mocap::ParseWindowSpec(e.window, y.Where("window"));
     e.group = y.Get<std::string>("group");
