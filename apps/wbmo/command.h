@@ -35,6 +35,14 @@ void RunPlotScript(const std::string& script, const std::vector<std::string>& ar
 // Path of a file shipped in the source tree (models/, configs/, scripts/).
 std::string SourcePath(const std::string& relative);
 
+// Option validators with a readable range in their message, e.g.
+//   --budget: expected an integer in [1, 10000000], got '0'
+//   --initial-step: expected a finite number in (0, 1], got 'nan'
+// (CLI::Range prints DBL_MAX in full and lets NaN through.)
+CLI::Validator IntegerIn(long lo, long hi);
+// [lo, hi], or (lo, hi] with lo_open.
+CLI::Validator NumberIn(double lo, double hi, bool lo_open = false);
+
 }  // namespace wbmo::app
 
 #define WBMO_REGISTER_COMMAND(name, fn) \

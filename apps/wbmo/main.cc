@@ -1,5 +1,7 @@
 // wbmo: whole-body movement optimization from retargeted human motions.
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,7 +24,38 @@ bool RegisterCommand(const std::string& name, AddCommandFn add) {
   return true;
 }
 
-void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+// Invalid UTF-8 in a string (a robot or segment name from a file) becomes U+FFFD, so the output
+// stays valid JSON instead of throwing nlohmann's type_error.316.
+void PrintJson(const nlohmann::json& j) {
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+}
+
+CLI::Validator IntegerIn(long lo, long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+          return fmt::format("expected an integer in [{}, {}], got '{}'", lo, hi, text);
+        return "";
+      },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+CLI::Validator NumberIn(double lo, double hi, bool lo_open) {
+  const std::string range = fmt::format("{}{:g}, {:g}]", lo_open ? "(" : "[", lo, hi);
+  return CLI::Validator(
+      [lo, hi, lo_open, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool above_lo = lo_open ? v > lo : v >= lo;
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !above_lo || !(v <= hi))
+          return fmt::format("expected a finite number in {}, got '{}'", range, text);
+        return "";
+      },
+      "FLOAT in " + range);
+}
 
 std::string SourcePath(const std::string& relative) {
   return (std::filesystem::path(WBMO_SOURCE_DIR) / relative).string();
@@ -49,7 +82,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0 as CLI11 prints them; every usage error is one line, exit 1.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "wbmo: error: %s (see --help)\n", e.what());
+    return 1;
   } catch (const wbmo::Error& e) {
     std::fprintf(stderr, "wbmo: error: %s\n", e.what());
     return 1;

@@ -38,6 +38,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Upper bounds of the counts (issue #12: a count without one can run forever).
+constexpr long kMaxBudget = 10000000;
+constexpr long kMaxRuns = 10000;
+
 struct OptimizeOptions {
   std::string problem;
   std::string config;  // lift-box experiment config (instead of --problem)
@@ -292,21 +296,27 @@ void AddOptimizeCommand(CLI::App& root) {
   cmd->add_option("--set", o->set, "initial set of --config (r1, r_all, all, ...)");
   cmd->add_option("--algorithm", o->algorithm, algos + ", or an NLopt name (e.g. LN_COBYLA)");
   cmd->add_option("--budget", o->budget, "evaluations K (the start point included)")
-      ->check(CLI::PositiveNumber);
+      ->check(IntegerIn(1, kMaxBudget));
   cmd->add_option("--seed", o->seed, "seed (first seed with --runs)");
   cmd->add_option("--runs", o->runs, "number of seeds: seed, seed+1, ...")
-      ->check(CLI::PositiveNumber);
+      ->check(IntegerIn(1, kMaxRuns));
   cmd->add_option("--start", o->start, "feasible (default) or infeasible start point");
   cmd->add_option("--out", o->out, "folder for result.json and history.csv");
   cmd->add_option("--initial-step", o->initial_step,
                   "initial step relative to each bound range (CMA-ES sigma_0, default 0.1; "
-                  "NLopt default otherwise)");
-  cmd->add_option("--sigma-tol", o->sigma_tol, "CMA-ES: stop when sigma < this (1e-10)");
+                  "NLopt default otherwise)")
+      ->check(NumberIn(0.0, 1.0, true));
+  cmd->add_option("--sigma-tol", o->sigma_tol, "CMA-ES: stop when sigma < this (1e-10)")
+      ->check(NumberIn(0.0, 1.0, true));
   cmd->add_option("--feasibility-tol", o->feasibility_tol,
-                  "a point is feasible when every g <= this (default 0)");
-  cmd->add_option("--xtol-rel", o->xtol_rel, "NLopt xtol_rel (default: unset)");
-  cmd->add_option("--ftol-rel", o->ftol_rel, "NLopt ftol_rel (default: unset)");
-  cmd->add_option("--rel-tol", o->rel_tol, "success: |F* - f_opt| <= rel-tol |f_opt| (1e-4)");
+                  "a point is feasible when every g <= this (default 0)")
+      ->check(NumberIn(0.0, 1e6));
+  cmd->add_option("--xtol-rel", o->xtol_rel, "NLopt xtol_rel (default: unset)")
+      ->check(NumberIn(0.0, 1.0));
+  cmd->add_option("--ftol-rel", o->ftol_rel, "NLopt ftol_rel (default: unset)")
+      ->check(NumberIn(0.0, 1.0));
+  cmd->add_option("--rel-tol", o->rel_tol, "success: |F* - f_opt| <= rel-tol |f_opt| (1e-4)")
+      ->check(NumberIn(0.0, 1.0, true));
   cmd->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->callback([o] { Run(*o); });

@@ -12,6 +12,7 @@
 // --json: one object with set, cost, feasible, margins {stand, grasp, return, qp}, reason,
 // outcome, steps, planned_steps, grasp_step, sim_seconds, wall_seconds, weights (and video);
 // with --set all-sets: {"sets": [one such object per initial set]}.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,6 +23,7 @@
 
 #include "command.h"
 #include "wbmo/common/error.h"
+#include "wbmo/common/json.h"
 #include "wbmo/common/table.h"
 #include "wbmo/sim/render.h"
 #include "wbmo/task/initial_sets.h"
@@ -41,43 +43,60 @@ struct RolloutOptions {
 };
 
 Vec ReadWeights(const std::string& file, const task::LiftBoxTask& t) {
-  std::ifstream in(file);
-  if (!in) throw Error({file, 0, ""}, "cannot open weights file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error({file, 0, ""}, fmt::format("not valid JSON: {}", e.what()));
-  }
+  const nlohmann::json j = LoadJsonFile(file);
   const int n = t.dimension();
   Vec x(n);
+  // `where` names the array: "x", or "" for a file that is the array (then the error names
+  // line 1, where the top-level value starts).
   auto from_array = [&](const nlohmann::json& a, const std::string& where) {
     if (!a.is_array() || static_cast<int>(a.size()) != n)
-      throw Error({file, 0, where}, fmt::format("expected an array of {} numbers", n));
+      throw Error({file, where.empty() ? 1 : 0, where},
+                  fmt::format("expected an array of {} numbers, got {}", n,
+                              a.is_array() ? std::to_string(a.size()) : a.type_name()));
     for (int i = 0; i < n; ++i) {
       if (!a[static_cast<std::size_t>(i)].is_number())
-        throw Error({file, 0, where}, fmt::format("item {} is not a number", i));
+        throw Error({file, 0, fmt::format("{}[{}]", where, i)},
+                    "expected a number, got " + a[static_cast<std::size_t>(i)].dump());
       x[i] = a[static_cast<std::size_t>(i)].get<double>();
     }
   };
+  const std::string variables = fmt::format("{}", fmt::join(t.variable_names(), ", "));
   if (j.is_array()) {
     from_array(j, "");
   } else if (j.is_object() && j.contains("x")) {
+    for (const auto& [key, value] : j.items())
+      if (key != "x")
+        throw Error({file, 0, key}, "unknown key (an object with \"x\" holds nothing else)");
     from_array(j["x"], "x");
   } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items())
+      if (std::find(t.variable_names().begin(), t.variable_names().end(), key) ==
+          t.variable_names().end())
+        throw Error({file, 0, key}, "unknown key (the variables are " + variables + ")");
     for (int i = 0; i < n; ++i) {
       const std::string& name = t.variable_names()[static_cast<std::size_t>(i)];
-      if (!j.contains(name) || !j[name].is_number())
-        throw Error({file, 0, name}, "missing variable (expected a number for every variable: " +
-                                         fmt::format("{}", fmt::join(t.variable_names(), ", ")) +
-                                         ")");
+      if (j.contains(name) && !j[name].is_number())
+        throw Error({file, 0, name}, "expected a number, got " + j[name].dump());
+      if (!j.contains(name))
+        throw Error({file, 0, name},
+                    "missing variable (expected a number for every variable: " + variables + ")");
       x[i] = j[name].get<double>();
     }
   } else {
-    throw Error({file, 0, ""}, "expected an array or an object of weights");
+    throw Error({file, 1, ""},
+                std::string("expected an array or an object of weights, got ") + j.type_name());
   }
   if (!x.allFinite()) throw Error({file, 0, ""}, "weights must be finite");
   return x;
+}
+
+// Names of the weights outside the variables' bounds (they are evaluated as given).
+std::vector<std::string> OutsideBounds(const Vec& x, const task::LiftBoxTask& t) {
+  std::vector<std::string> out;
+  for (int i = 0; i < t.dimension(); ++i)
+    if (!(x[i] >= t.lower()[i] && x[i] <= t.upper()[i]))
+      out.push_back(t.variable_names()[static_cast<std::size_t>(i)]);
+  return out;
 }
 
 // The largest joint-limit constraint torque of a roll-out (|N m|) and its joint and time.
@@ -123,7 +142,8 @@ nlohmann::json EvaluationJson(const std::string& set, const task::Evaluation& e,
           {"wall_seconds", e.wall_seconds},
           {"max_limit_torque",
            {{"torque", limit.torque}, {"joint", limit.joint}, {"time", limit.time}}},
-          {"weights", weights}};
+          {"weights", weights},
+          {"weights_outside_bounds", OutsideBounds(x, t)}};
 }
 
 void PrintEvaluation(const std::string& set, const task::Evaluation& e,
@@ -199,6 +219,15 @@ void Run(const RolloutOptions& o) {
   }
   const task::InitialSet& set = t->Set(o.set);
   const Vec x = o.weights.empty() ? t->StartPoint(set.name) : ReadWeights(o.weights, *t);
+  if (!o.weights.empty()) {
+    for (int i = 0; i < t->dimension(); ++i)
+      if (!(x[i] >= t->lower()[i] && x[i] <= t->upper()[i]))
+        std::cerr << fmt::format(
+            "wbmo: warning: {}: {}: {:g} is outside its bounds [{:g}, {:g}] (evaluated as "
+            "given)\n",
+            o.weights, t->variable_names()[static_cast<std::size_t>(i)], x[i], t->lower()[i],
+            t->upper()[i]);
+  }
   task::LiftBoxWorker worker(t);
   const task::Evaluation e = worker.Evaluate(set, x);
   const sim::RolloutLog& log = worker.log();

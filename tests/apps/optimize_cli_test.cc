@@ -81,4 +81,30 @@ TEST(OptimizeCli, BadInputIsOneClearError) {
   EXPECT_EQ(c.exit_code, 0) << c.err;  // 10 variables: allowed
 }
 
+// Issue #12: "--budget 0" printed DBL_MAX in full; "--initial-step nan" was blamed on --problem.
+TEST(OptimizeCli, OptionErrorsNameTheOptionAndAReadableRange) {
+  struct Case {
+    const char* args;
+    const char* expect;
+  };
+  for (const Case& c : {
+           Case{"--budget 0", "--budget: expected an integer in [1, 10000000], got '0'"},
+           Case{"--budget 1000000000", "--budget: expected an integer in [1, 10000000]"},
+           Case{"--runs 0", "--runs: expected an integer in [1, 10000]"},
+           Case{"--initial-step nan",
+                "--initial-step: expected a finite number in (0, 1], got "
+                "'nan'"},
+           Case{"--initial-step 2", "--initial-step: expected a finite number in (0, 1]"},
+           Case{"--sigma-tol inf", "--sigma-tol: expected a finite number in (0, 1]"},
+           Case{"--rel-tol -1", "--rel-tol: expected a finite number in (0, 1]"},
+       }) {
+    const CliRun r = Optimize(std::string("--problem g06 ") + c.args);
+    EXPECT_EQ(r.exit_code, 1) << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.expect)) << c.args;
+    EXPECT_THAT(r.err, ::testing::Not(HasSubstr("--problem"))) << c.args;
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
 }  // namespace

@@ -94,6 +94,35 @@ TEST(RolloutCli, WeightsFileGivesTheSameResultAsTheSetsOwnWeights) {
   EXPECT_THAT(r.err, HasSubstr(bad));
 }
 
+// Issue #12: unknown keys in a weights file were ignored, weights outside the bounds were
+// evaluated without a word.
+TEST(RolloutCli, WeightsFileRejectsUnknownKeysAndFlagsWeightsOutsideTheBounds) {
+  const CliRun base = Rollout("--set r1 --json");
+  ASSERT_EQ(base.exit_code, 0) << base.err;
+  const nlohmann::json weights = nlohmann::json::parse(base.out)["weights"];
+  EXPECT_EQ(nlohmann::json::parse(base.out)["weights_outside_bounds"], nlohmann::json::array());
+  for (const char* key : {"colour", "waist_z[5]"}) {
+    nlohmann::json w = weights;
+    w[key] = 0.5;
+    const std::string file = Temp(std::string("unknown_") + key + ".json");
+    std::ofstream(file) << w.dump();
+    const CliRun r = Rollout("--set r1 --weights '" + file + "'");
+    EXPECT_EQ(r.exit_code, 1) << key;
+    EXPECT_THAT(r.err, HasSubstr(file + ": " + key + ": unknown key (the variables are waist_z[0]"));
+  }
+  nlohmann::json w = weights;
+  w["waist_z[0]"] = 1.5;  // bounds [0, 1]
+  const std::string file = Temp("outside.json");
+  std::ofstream(file) << w.dump();
+  const CliRun r = Rollout("--set r1 --json --weights '" + file + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("wbmo: warning: " + file +
+                               ": waist_z[0]: 1.5 is outside its bounds [0, 1] (evaluated as "
+                               "given)"));
+  EXPECT_EQ(nlohmann::json::parse(r.out)["weights_outside_bounds"],
+            nlohmann::json::array({"waist_z[0]"}));
+}
+
 TEST(RolloutCli, LogHasReferencesAndTorques) {
   const std::string log = Temp("s_all.csv");
   const CliRun r = Rollout("--set s_all --log '" + log + "'");
