@@ -1,0 +1,3 @@
+base: ../base/quick.yaml
+optimization:
+  convergence_set: all

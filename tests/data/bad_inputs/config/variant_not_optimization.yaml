@@ -1,0 +1,3 @@
+base: ../base/lift_box.yaml
+rollout:
+  duration: 3.0

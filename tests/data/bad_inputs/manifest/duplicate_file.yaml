@@ -1,0 +1,10 @@
+demonstrations:
+  - id: r1
+    file: ../../../../data/cmu/115/115_06.bvh
+    window: auto
+    file: ../../../../data/cmu/115/115_01.bvh
+    group: straight
+  - id: s1
+    file: ../../../../data/cmu/115/115_01.bvh
+    window: auto
+    group: bent

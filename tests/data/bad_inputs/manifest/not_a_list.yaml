@@ -1,0 +1,1 @@
+demonstrations: r1
