@@ -33,6 +33,12 @@ wbmo_module(task    DEPS wbmo_sim wbmo_retarget)
 wbmo_module(optim   DEPS wbmo_common NLopt::nlopt_cxx)
 wbmo_module(bench   DEPS wbmo_task wbmo_optim wbmo_retarget Threads::Threads ${WBMO_MPI_LIBS})
 
+# The build's version (git describe), type and compiler go into the campaign fingerprint.
+include(cmake/BuildVersion.cmake)
+if(TARGET wbmo_bench)
+  wbmo_add_build_info(wbmo_bench)
+endif()
+
 # The command-line tool: apps/wbmo/*.cc, subcommands register themselves.
 file(GLOB WBMO_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/wbmo/*.cc)
 add_executable(wbmo ${WBMO_APP_SOURCES})

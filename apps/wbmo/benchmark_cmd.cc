@@ -7,6 +7,7 @@
 // Rerunning the same command resumes: finished units (out/units/**.json) are kept.
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -82,12 +83,21 @@ void Run(const BenchmarkOptions& o) {
                    outcome.wall_seconds, (std::filesystem::path(o.out) / "table.md").c_str());
     }
   } catch (const std::exception& e) {
+    // Out of memory names the command and what to lower, not only "std::bad_alloc".
+    const bool oom = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    const std::string what =
+        oom ? fmt::format(
+                  "benchmark --config {}: out of memory ({}); lower the campaign's runs "
+                  "or budget (optimization.algorithms), or --jobs",
+                  o.config, e.what())
+            : std::string(e.what());
     // One rank failing must not leave the others waiting for it.
     if (mpi.active() && mpi.size() > 1) {
-      std::fprintf(stderr, "wbmo: error (MPI rank %d): %s\n", mpi.rank(), e.what());
+      std::fprintf(stderr, "wbmo: error (MPI rank %d): %s\n", mpi.rank(), what.c_str());
       std::fflush(stderr);
       mpi.Abort(1);
     }
+    if (oom) throw Error(what);
     throw;
   }
 }

@@ -254,13 +254,15 @@ TEST(Campaign, StaleTemporariesAndBrokenUnitFilesAreRedone) {
   RunCampaign(source, spec, Quiet(dir.path(), 1));
   const fs::path unit = dir.path() / "units/feasible/cobyla/seed-1.json";
   const json good = ReadJsonFile(unit);
+  // A temporary of this process (as a killed run's would be, whose pid no longer runs).
+  const std::string stale = fmt::format(".tmp-{}-1", ::getpid());
   {
     std::ofstream(unit) << "{\"id\": \"trunc";  // not written by us (we rename whole files)
-    std::ofstream(unit.string() + ".tmp-1-1") << "partial";
+    std::ofstream(unit.string() + stale) << "partial";
   }
   const CampaignOutcome again = RunCampaign(source, spec, Quiet(dir.path(), 1));
   EXPECT_EQ(again.units_run, 1);
-  EXPECT_FALSE(fs::exists(unit.string() + ".tmp-1-1"));
+  EXPECT_FALSE(fs::exists(unit.string() + stale));
   json redone = ReadJsonFile(unit);
   json expected = good;
   redone.erase("wall_seconds");

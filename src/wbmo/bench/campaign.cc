@@ -1,6 +1,5 @@
 #include "wbmo/bench/campaign.h"
 
-#include <nlopt.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "wbmo/bench/build_info.h"
 #include "wbmo/bench/mpi_session.h"
 #include "wbmo/bench/progress.h"
 #include "wbmo/bench/report.h"
@@ -78,12 +78,20 @@ CampaignSpec ParseCampaignSpec(const YamlMap& m) {
     if (!seen.insert(s.name).second)
       a.Fail("name", fmt::format("algorithm '{}' is listed twice", s.name));
     s.label = a.Get<std::string>("label", s.name);
-    s.budget = a.Get<int>("budget");
-    if (s.budget < 1) a.Fail("budget", "expected an integer >= 1 (K, evaluations per run)");
-    s.runs = a.Get<int>("runs", 1);
-    if (s.runs < 1) a.Fail("runs", "expected an integer >= 1 (seeds)");
-    const int first = a.Get<int>("first_seed", 1);
-    if (first < 0) a.Fail("first_seed", "expected an integer >= 0");
+    // Read as double first: an integer beyond int's range is then "out of range", not a
+    // conversion error.
+    const auto count = [&](const char* key, int lo, int hi, int fallback, const char* what) {
+      if (!a.Has(key)) return fallback;
+      const double v = a.Get<double>(key);
+      if (!(v >= lo && v <= hi) || v != std::floor(v))
+        a.Fail(key, fmt::format("expected an integer in [{}, {}] ({}), got {}", lo, hi, what,
+                                a.Get<std::string>(key)));
+      return static_cast<int>(v);
+    };
+    if (!a.Has("budget")) (void)a.Get<int>("budget");  // the loader's "missing key" error
+    s.budget = count("budget", 1, kMaxBudget, 0, "K, evaluations per run");
+    s.runs = count("runs", 1, kMaxRuns, 1, "seeds");
+    const int first = count("first_seed", 0, kMaxFirstSeed, 1, "the first seed");
     s.first_seed = static_cast<std::uint64_t>(first);
     if (a.Has("initial_step")) s.initial_step = a.GetInRange("initial_step", 1e-12, 10.0);
     if (a.Has("xtol_rel")) s.xtol_rel = a.GetInRange("xtol_rel", 0.0, 1.0);
@@ -167,7 +175,57 @@ std::string Fnv1a64Hex(std::string_view text) {
 }
 
 std::string ConfigHash(const ProblemSource& source, const CampaignSpec& spec) {
-  return Fnv1a64Hex(source.Fingerprint() + "\n" + spec.ResultDefiningJson().dump());
+  return ConfigHash(source, spec, BuildInfo());
+}
+
+std::string ConfigHash(const ProblemSource& source, const CampaignSpec& spec, const json& build) {
+  return Fnv1a64Hex(source.Fingerprint() + "\n" + spec.ResultDefiningJson().dump() + "\nbuild " +
+                    build.dump());
+}
+
+MemoryEstimate EstimateCampaignMemory(const CampaignSpec& spec, int sets, int variables,
+                                      int constraints, int jobs) {
+  // A record without history (~60 keys and names) and a Unit; a number in a JSON history (the
+  // nlohmann value, its array slot, its text in the dump and in the outbox's copy).
+  constexpr double kPerRecord = 16e3;
+  constexpr double kPerNumber = 96.0;
+  const double per_evaluation = (variables + constraints + 2) * kPerNumber;
+  MemoryEstimate e;
+  double records = 0.0, worst_history = 0.0, worst_records = 0.0;
+  std::string runs_key, budget_key;
+  for (std::size_t i = 0; i < spec.algorithms.size(); ++i) {
+    const AlgorithmSpec& a = spec.algorithms[i];
+    const double units = static_cast<double>(sets) * a.runs;
+    e.units += static_cast<long long>(units);
+    records += units * kPerRecord;
+    if (units * kPerRecord >= worst_records) {
+      worst_records = units * kPerRecord;
+      runs_key = fmt::format("optimization.algorithms[{}].runs", i);
+    }
+    if (a.budget * per_evaluation >= worst_history) {
+      worst_history = a.budget * per_evaluation;
+      budget_key = fmt::format("optimization.algorithms[{}].budget", i);
+    }
+  }
+  const double histories = (std::max(1, jobs) + 1) * worst_history;
+  e.bytes = records + histories;
+  e.key = records >= histories ? runs_key : budget_key;
+  return e;
+}
+
+void CheckCampaignMemory(const MemoryEstimate& e, double limit_bytes) {
+  if (e.bytes <= limit_bytes) return;
+  throw Error(fmt::format(
+      "{}: the campaign would need about {:.1f} GB of memory ({} units; a history per worker "
+      "thread), more than the {:.1f} GB allowed (half of this machine's memory); lower it, or "
+      "--jobs",
+      e.key, e.bytes / 1e9, e.units, limit_bytes / 1e9));
+}
+
+double CampaignMemoryLimit() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 4e9;
+  return 0.5 * static_cast<double>(pages) * static_cast<double>(page);
 }
 
 namespace {
@@ -333,9 +391,21 @@ CampaignOutcome RunCampaign(const ProblemSource& source, const CampaignSpec& spe
   const MpiSession* mpi = MpiSession::Current();
   const bool root = mpi == nullptr || mpi->is_root();
   const int ranks = mpi != nullptr && mpi->active() ? mpi->size() : 1;
+  if (options.jobs < 0 || options.jobs > kMaxJobs)
+    throw Error(fmt::format("--jobs: expected 0 (all cores) to {} threads, got {}", kMaxJobs,
+                            options.jobs));
   const int jobs = ResolveJobs(options.jobs);
 
   const std::vector<std::string> sets = source.SetNames();
+  // Refuse a campaign that cannot fit before allocating any of it.
+  if (!sets.empty()) {
+    const auto probe = source.MakeProblem(sets.front());
+    CheckCampaignMemory(
+        EstimateCampaignMemory(spec, static_cast<int>(sets.size()),
+                               static_cast<int>(source.StartPoint(sets.front()).size()),
+                               static_cast<int>(probe->constraint_names().size()), jobs),
+        CampaignMemoryLimit());
+  }
   const std::vector<Unit> all_units = MakeUnits(spec, sets);
   const std::vector<Unit> units = MakeUnits(spec, sets, options.only_sets, options.only_algorithms);
   const std::string hash = ConfigHash(source, spec);
@@ -343,11 +413,8 @@ CampaignOutcome RunCampaign(const ProblemSource& source, const CampaignSpec& spe
   json versions = options.versions.is_object() ? options.versions : json::object();
   const json source_versions = source.Versions();
   for (const auto& [k, v] : source_versions.items()) versions[k] = v;
-  {
-    int major = 0, minor = 0, bugfix = 0;
-    nlopt_version(&major, &minor, &bugfix);
-    versions["nlopt"] = fmt::format("{}.{}.{}", major, minor, bugfix);
-  }
+  const json build = BuildInfo();
+  for (const auto& [k, v] : build.items()) versions[k == "wbmo" ? "wbmo_build" : k] = v;
   json manifest;
   manifest["problem"] = source.name();
   manifest["config_file"] = options.config_file;

@@ -18,7 +18,8 @@
 //       - {name: cobyla, label: COBYLA, budget: 500}
 //       - {name: ccmaes, label: CCMA-ES, budget: 500, runs: 30, initial_step: 0.1}
 // Per algorithm: name (optim::MakeOptimizer), label (table header, default the name), budget
-// K >= 1, runs >= 1 (seeds first_seed .. first_seed + runs - 1; first_seed default 1),
+// K in [1, kMaxBudget], runs in [1, kMaxRuns] (seeds first_seed .. first_seed + runs - 1;
+// first_seed in [0, kMaxFirstSeed], default 1),
 // initial_step (CMA-ES sigma_0 / NLopt initial step, relative to the bound range), xtol_rel,
 // ftol_rel (NLopt stopping tolerances), sigma_tolerance (CMA-ES).
 #pragma once
@@ -41,6 +42,13 @@
 namespace wbmo::bench {
 
 // ---- Spec -----------------------------------------------------------------------------------
+
+// Upper bounds of the counts a campaign section may ask for (an error naming the key beyond
+// them): the paper's largest budget is 2000 and its largest run count 30.
+inline constexpr int kMaxBudget = 1000000;     // evaluations per run
+inline constexpr int kMaxRuns = 10000;         // seeds per algorithm
+inline constexpr int kMaxFirstSeed = 1 << 30;  // first seed
+inline constexpr int kMaxJobs = 1024;          // worker threads per process (--jobs)
 
 struct AlgorithmSpec {
   std::string name;   // optim::MakeOptimizer name
@@ -69,7 +77,8 @@ struct CampaignSpec {
 };
 
 // Parses the campaign section (header comment). Unknown keys, unknown algorithm names, budgets
-// < 1, runs < 1 and duplicate algorithms throw wbmo::Error naming the file, line and key.
+// and runs outside their bounds and duplicate algorithms throw wbmo::Error naming the file,
+// line and key.
 CampaignSpec ParseCampaignSpec(const YamlMap& section);
 
 // ---- Problem source -------------------------------------------------------------------------
@@ -130,8 +139,28 @@ std::string TrajectorySet(const CampaignSpec& spec, const std::vector<std::strin
 // FNV-1a 64-bit hash of `text`, 16 hex digits.
 std::string Fnv1a64Hex(std::string_view text);
 
-// FNV-1a 64 of the source fingerprint and spec.ResultDefiningJson(), 16 hex digits.
+// FNV-1a 64 of the source fingerprint, spec.ResultDefiningJson() and the build (`build`,
+// default BuildInfo(): wbmo's git version, MuJoCo's and NLopt's versions, build type; see
+// build_info.h), 16 hex digits. A campaign folder resumes only with the same build.
 std::string ConfigHash(const ProblemSource& source, const CampaignSpec& spec);
+std::string ConfigHash(const ProblemSource& source, const CampaignSpec& spec,
+                       const nlohmann::json& build);
+
+// Memory a campaign needs at its peak, bytes, estimated before anything is allocated: every
+// unit's record kept for the report (without history), and per worker thread (plus one record
+// in the outbox) the history of its longest run as JSON and text (`variables` + `constraints`
+// + 2 numbers per evaluation).
+struct MemoryEstimate {
+  double bytes = 0.0;
+  long long units = 0;
+  std::string key;  // the key that dominates: "optimization.algorithms[i].runs" or ".budget"
+};
+MemoryEstimate EstimateCampaignMemory(const CampaignSpec& spec, int sets, int variables,
+                                      int constraints, int jobs);
+// Throws wbmo::Error naming the dominant key when `estimate` exceeds `limit_bytes`.
+void CheckCampaignMemory(const MemoryEstimate& estimate, double limit_bytes);
+// Half of this machine's physical memory, bytes (the default limit of RunCampaign).
+double CampaignMemoryLimit();
 
 // Runs one unit on `problem` and returns its record (results.json entry, report.h) with the
 // full history under "history". `on_evaluation` (may be empty) is called after every
@@ -169,7 +198,9 @@ struct CampaignOutcome {
 // Runs every unfinished unit (threads, and MPI ranks when launched under mpirun), writing each
 // finished unit at once to out/units/<id>.json (temporary name + rename), then (rank 0) the
 // report: out/results.json, out/table.md, out/table.csv and source.WriteArtifacts. Refuses
-// (wbmo::Error) an out folder holding a campaign with another config hash.
+// (wbmo::Error) an out folder holding a campaign with another config hash (another config or
+// another build), a folder another process is running a campaign in (store.h), --jobs beyond
+// kMaxJobs, and a campaign whose memory estimate exceeds CampaignMemoryLimit().
 CampaignOutcome RunCampaign(const ProblemSource& source, const CampaignSpec& spec,
                             const CampaignOptions& options);
 
