@@ -2,8 +2,10 @@
 // itself, and a deep skeleton is an error, not a stack overflow. Each case mutates
 // tests/data/mocap/tiny.{bvh,mvnx} in one place and expects one wbmo::Error naming the file and
 // the line.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -14,6 +16,7 @@
 
 #include "mocap/test_paths.h"
 #include "wbmo/common/error.h"
+#include "wbmo/mocap/lift.h"
 #include "wbmo/mocap/reader.h"
 
 namespace wbmo::mocap {
@@ -118,6 +121,17 @@ TEST(BvhPlausible, DeepNestingIsAnErrorNotAStackOverflow) {
   // JOINT J255 is the 257th level (ROOT is the first) and starts at line 6 + 4 * 255.
   EXPECT_THAT(ErrorOf(file), HasSubstr("deep.bvh:1026: joint 'J255': nested deeper than 256 "
                                        "levels"));
+}
+
+// The "inf-inf s" window of issue #12 reached ResampleOnPhase, which indexed frames with NaN.
+TEST(ResampleOnPhase, NonFiniteTimesOrNoFramesAreAnErrorNotACrash) {
+  const Eigen::Matrix3Xd x = Eigen::Matrix3Xd::Random(3, 10);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ResampleOnPhase(x, 60.0, inf, inf, 100), Error);
+  EXPECT_THROW(ResampleOnPhase(x, 60.0, 0.0, std::nan(""), 100), Error);
+  EXPECT_THROW(ResampleOnPhase(x, 0.0, 0.0, 0.1, 100), Error);
+  EXPECT_THROW(ResampleOnPhase(Eigen::Matrix3Xd(3, 0), 60.0, 0.0, 0.1, 100), Error);
+  EXPECT_TRUE(ResampleOnPhase(x, 60.0, 0.0, 9.0 / 60.0, 10).isApprox(x, 1e-12));
 }
 
 TEST(MvnxPlausible, FrameRateOutsideZeroTo1000Hz) {

@@ -349,6 +349,12 @@ Eigen::Matrix3Xd ResampleOnPhase(const Eigen::Matrix3Xd& x, double rate, double 
   if (samples < 2)
     throw Error(fmt::format("phase resampling needs at least 2 samples, got {}", samples));
   const int F = static_cast<int>(x.cols());
+  // A NaN time would become an out-of-range frame index (issue #12: a segfault).
+  if (F == 0 || !std::isfinite(t0) || !std::isfinite(t1) || !(rate > 0.0) || !std::isfinite(rate))
+    throw Error(
+        fmt::format("phase resampling needs frames and finite times and rate, got {} "
+                    "frames, {}-{} s at {} Hz",
+                    F, t0, t1, rate));
   Eigen::Matrix3Xd out(3, samples);
   for (int k = 0; k < samples; ++k) {
     const double z = static_cast<double>(k) / (samples - 1);
