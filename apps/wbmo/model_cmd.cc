@@ -132,14 +132,15 @@ void RunStand(const ModelOptions& o) {
                {"home_base_height", model.home_qpos()[2]},
                {"max_tilt", r.max_tilt},
                {"touched_floor", r.touched_floor},
-               {"standing", r.standing}});
+               {"standing", r.standing},
+               {"reason", r.reason}});
   } else {
     std::cout << fmt::format(
         "stand {} for {:.3f} s ({} steps of {} s): base drift {:.2f} mm (floor plane {:.2f} mm), "
         "min base height {:.4f} m (home {:.4f} m), max tilt {:.2f} deg: {}\n",
         model.name(), r.seconds, r.steps, model.timestep(), 1e3 * r.base_drift,
         1e3 * r.base_drift_xy, r.min_base_height, model.home_qpos()[2], r.max_tilt * kRadToDeg,
-        r.standing ? "standing" : "FELL");
+        r.standing ? std::string("standing") : "FELL (" + r.reason + ")");
   }
 }
 
@@ -157,8 +158,8 @@ void AddModelCommand(CLI::App& root) {
   auto* stand = model->add_subcommand(
       "stand", "Simulate holding the home posture; report base drift and whether it stood");
   stand->add_option("robot", opts->robot, "robot folder or its robot.yaml")->required();
-  stand->add_option("--seconds", opts->seconds, "simulated time, s")
-      ->check(CLI::Range(1e-3, 1e5))
+  stand->add_option("--seconds", opts->seconds, "simulated time, s (at most 3600)")
+      ->check(CLI::Range(1e-3, robot::kMaxStandSeconds))
       ->capture_default_str();
   stand->add_flag("--json", opts->json, "print one JSON object");
   stand->callback([opts] { RunStand(*opts); });

@@ -10,6 +10,7 @@
 
 #include "wbmo/common/error.h"
 #include "wbmo/common/yaml.h"
+#include "wbmo/robot/mujoco_messages.h"
 #include "wbmo/robot/robot_data.h"
 #include "wbmo/robot/urdf_import.h"
 
@@ -33,6 +34,9 @@ struct Point {
 };
 
 // mj_loadXML and mj_saveLastXML share MuJoCo's global "last model": one load at a time.
+// Heaviest plausible body of a robot, kg.
+constexpr double kMaxBodyMass = 1e4;
+
 std::mutex& MjLoadMutex() {
   static std::mutex mutex;
   return mutex;
@@ -80,6 +84,7 @@ RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
 RobotModel::~RobotModel() = default;
 
 RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
+  InstallMujocoHandlers();
   RobotModel r;
   fs::path yaml_file = robot_yaml_or_folder;
   std::error_code ec;
@@ -154,6 +159,34 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
   r.model_.reset(raw);
   mjModel* m = r.model_.get();
   const std::string mfile = r.model_file_.string();
+
+  // Physical plausibility: MuJoCo accepts these, then resets the state at every step.
+  if (!std::isfinite(m->opt.timestep) || !(m->opt.timestep > 0.0) || m->opt.timestep > 1.0)
+    Fail({mfile, 0, "option.timestep"}, "expected a timestep in (0, 1] s, got {}", m->opt.timestep);
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(m->opt.gravity[i]) || std::abs(m->opt.gravity[i]) > 1e3)
+      Fail({mfile, 0, "option.gravity"}, "expected finite gravity within 1000 m/s^2, got {} {} {}",
+           m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    const char* bn = mj_id2name(m, mjOBJ_BODY, b);
+    const std::string where = fmt::format("body {}", bn ? bn : fmt::format("#{}", b));
+    const double mass = m->body_mass[b];
+    if (!std::isfinite(mass) || mass < 0.0 || mass > kMaxBodyMass)
+      Fail({mfile, 0, where}, "expected a mass in [0, {}] kg, got {}", kMaxBodyMass, mass);
+    for (int k = 0; k < 3; ++k) {
+      const double I = m->body_inertia[3 * b + k];
+      if (!std::isfinite(I) || I < 0.0 || I > kMaxBodyMass * 1e2)
+        Fail({mfile, 0, where}, "expected finite, non-negative principal inertias, got {} {} {}",
+             m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]);
+    }
+  }
+  for (int g = 0; g < m->ngeom; ++g) {
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(m->geom_size[3 * g + k]) || std::abs(m->geom_size[3 * g + k]) > 1e3)
+        Fail({mfile, 0, fmt::format("geom #{}", g)}, "expected finite sizes within 1000 m");
+    }
+  }
 
   // Floating base: the first joint must be a free joint.
   if (m->njnt == 0 || m->jnt_type[0] != mjJNT_FREE)
