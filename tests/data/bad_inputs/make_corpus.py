@@ -223,6 +223,11 @@ write(R, "model_is_directory.yaml", once(rob, "models/icub/icub.xml", "models/ic
 write(R, "model_missing.yaml", once(rob, "models/icub/icub.xml", "models/icub/icub2.xml"))
 write(R, "torque_nan.yaml", once(rob, "{torque: 37.0, velocity: 7.6}", "{torque: .nan, velocity: 7.6}"))
 write(R, "unknown_key.yaml", rob + "colour: red\n")
+LIMIT = "{torque: 37.0, velocity: 7.6}"
+write(R, "torque_negative.yaml", once(rob, LIMIT, "{torque: -37.0, velocity: 7.6}"))
+write(R, "torque_1e308.yaml", once(rob, LIMIT, "{torque: 1e308, velocity: 7.6}"))
+write(R, "velocity_1e308.yaml", once(rob, LIMIT, "{torque: 37.0, velocity: 1e308}"))
+write(R, "velocity_zero.yaml", once(rob, LIMIT, "{torque: 37.0, velocity: 0}"))
 write(R, "deep_nesting.yaml", rob + "extra: " + "[" * 5000 + "]" * 5000 + "\n")
 write(R, "syntax_error.yaml", once(rob, "frames:", "frames: ]"))
 write(R, "empty.yaml", "")

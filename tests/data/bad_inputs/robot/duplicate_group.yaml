@@ -49,12 +49,12 @@ limits:
   r_elbow:          {torque: 15.0, velocity: 7.0}
   r_wrist_prosup:   {torque: 3.0, velocity: 7.0}
 home:
-  l_hip_pitch: 0.10
-  l_knee: -0.20
-  l_ankle_pitch: 0.10
-  r_hip_pitch: 0.10
-  r_knee: -0.20
-  r_ankle_pitch: 0.10
+  l_hip_pitch: 0.35
+  l_knee: -0.70
+  l_ankle_pitch: 0.35
+  r_hip_pitch: 0.35
+  r_knee: -0.70
+  r_ankle_pitch: 0.35
   l_shoulder_pitch: 0.10
   l_shoulder_roll: 0.10
   l_elbow: 0.90
