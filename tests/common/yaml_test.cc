@@ -1,5 +1,8 @@
 #include "wbmo/common/yaml.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -105,6 +108,23 @@ TEST(YamlMap, LoadReferencedNamesTheKeyOfAMissingOrDirectoryPath) {
                 "' is a directory, expected a YAML file"));
   EXPECT_THAT(ErrorOf([&] { y.LoadReferenced("other"); }),
               HasSubstr("v.yaml:2: other: cannot open '/nonexistent/b.yaml'"));
+}
+
+TEST(YamlMap, GetInputPathNamesTheKeyOfAMissingOrWrongKindOfPath) {
+  const std::string dir = std::filesystem::path(::testing::TempDir()).lexically_normal().string();
+  const std::string file = (std::filesystem::path(dir) / "wbmo_yaml_input_path.yaml").string();
+  std::ofstream(file) << "a: 1\n";
+  auto y = YamlMap::LoadString("d: " + dir + "\nf: " + file + "\nmissing: /nonexistent/m.yaml\n",
+                               "c.yaml");
+  using Kind = YamlMap::PathKind;
+  EXPECT_EQ(y.GetInputPath("f", Kind::kFile), file);
+  EXPECT_EQ(y.GetInputPath("d", Kind::kFileOrDirectory), dir);
+  EXPECT_THAT(ErrorOf([&] { y.GetInputPath("d", Kind::kFile); }),
+              HasSubstr("c.yaml:1: d: '" + dir + "' is a directory, expected a file"));
+  EXPECT_THAT(ErrorOf([&] { y.GetInputPath("f", Kind::kDirectory); }),
+              HasSubstr("c.yaml:2: f: '" + file + "' is not a directory"));
+  EXPECT_THAT(ErrorOf([&] { y.GetInputPath("missing", Kind::kFileOrDirectory); }),
+              HasSubstr("c.yaml:3: missing: '/nonexistent/m.yaml' does not exist"));
 }
 
 TEST(Rng, SameSeedSameNumbersAndNormalMoments) {

@@ -211,6 +211,19 @@ std::filesystem::path YamlMap::GetPath(const std::string& key) const {
   return p.lexically_normal();
 }
 
+std::filesystem::path YamlMap::GetInputPath(const std::string& key, PathKind kind) const {
+  const std::filesystem::path p = GetPath(key);
+  std::error_code ec;
+  const auto status = std::filesystem::status(p, ec);
+  if (!std::filesystem::exists(status)) Fail(key, fmt::format("'{}' does not exist", p.string()));
+  const bool dir = std::filesystem::is_directory(status);
+  if (kind == PathKind::kFile && dir)
+    Fail(key, fmt::format("'{}' is a directory, expected a file", p.string()));
+  if (kind == PathKind::kDirectory && !dir)
+    Fail(key, fmt::format("'{}' is not a directory", p.string()));
+  return p;
+}
+
 YamlMap YamlMap::LoadReferenced(const std::string& key) const {
   const std::filesystem::path p = GetPath(key);
   std::error_code ec;

@@ -51,6 +51,11 @@ class YamlMap {
 
   // A path value resolved against the directory of this file.
   std::filesystem::path GetPath(const std::string& key) const;
+  // A path value (resolved like GetPath) that must exist as a file, a directory or either;
+  // else the error names this key: "cfg.yaml:4: demonstrations.manifest: '/x' is a directory,
+  // expected a file". For config loaders whose references are read later (robot, manifest).
+  enum class PathKind { kFile, kDirectory, kFileOrDirectory };
+  std::filesystem::path GetInputPath(const std::string& key, PathKind kind) const;
   // Loads the YAML file a path value names (e.g. `base`, `manifest`). A missing, unreadable or
   // directory path is reported at this key: "cfg.yaml:3: base: '...' is a directory, ...".
   YamlMap LoadReferenced(const std::string& key) const;
