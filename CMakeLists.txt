@@ -15,6 +15,7 @@ option(WBMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WBMO_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 
 include(cmake/Warnings.cmake)
+include(cmake/Fuzz.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Modules.cmake)
 
@@ -45,6 +46,12 @@ add_executable(wbmo ${WBMO_APP_SOURCES})
 target_link_libraries(wbmo PRIVATE ${WBMO_ALL_MODULES} CLI11::CLI11 wbmo_warnings)
 target_compile_definitions(wbmo PRIVATE WBMO_VERSION="${PROJECT_VERSION}"
                                         WBMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Fuzz targets (fuzz/CMakeLists.txt): the regression ctests, or the libFuzzer binaries.
+if(WBMO_BUILD_TESTS)
+  enable_testing()
+endif()
+add_subdirectory(fuzz)
 
 if(WBMO_BUILD_TESTS)
   enable_testing()

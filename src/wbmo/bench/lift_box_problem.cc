@@ -130,8 +130,6 @@ std::unique_ptr<ProblemSource> LoadLiftBoxSource(const fs::path& config, YAML::N
 
 // ---- Artifacts (Figs. 8-9, videos) -----------------------------------------------------------
 
-namespace {
-
 Vec WeightsOf(const json& named, const std::vector<std::string>& names) {
   Vec x(static_cast<Eigen::Index>(names.size()));
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -142,6 +140,8 @@ Vec WeightsOf(const json& named, const std::vector<std::string>& names) {
   }
   return x;
 }
+
+namespace {
 
 json EvaluationJson(const task::Evaluation& e, const std::vector<std::string>& margin_names,
                     const Vec& x, const std::vector<std::string>& variables) {

@@ -55,6 +55,10 @@ class LiftBoxProblem : public optim::Problem {
 Vec LiftBoxStartPoint(const task::LiftBoxTask& task, const std::string& set,
                       bool* clipped = nullptr);
 
+// The weights of a unit record's "best_weights" / "initial_weights" object in the order of
+// `names`; a missing or non-number entry is NaN (the artifacts then skip that roll-out).
+Vec WeightsOf(const nlohmann::json& named, const std::vector<std::string>& names);
+
 // The campaign over the lift-box task (Table I sets x algorithms x seeds).
 class LiftBoxSource : public ProblemSource {
  public:
