@@ -49,6 +49,9 @@ TEST(Table, BrokenFilesNameFileAndLine) {
   EXPECT_THAT(ErrorOf(TempFile("text.csv", "a,b\n1,x\n")), HasSubstr(":2: b: expected a number"));
   EXPECT_THAT(ErrorOf(TempFile("empty.csv", "# only: meta\n")), HasSubstr("no header line"));
   EXPECT_THAT(ErrorOf("/nonexistent.csv"), HasSubstr("cannot open file"));
+  // Issue #12: a duplicated column used to load, and Column() silently returned the first.
+  EXPECT_THAT(ErrorOf(TempFile("dup.csv", "# d: 1\nphase,x,phase\n0,1,2\n")),
+              HasSubstr("wbmo_table_dup.csv:2: phase: column 3 repeats column 1"));
 }
 
 TEST(Table, MissingColumnAndMetaAreErrors) {

@@ -93,8 +93,12 @@ Table ReadCsv(const std::filesystem::path& file) {
     }
     if (!have_header) {
       t.columns = SplitComma(s);
-      for (const auto& c : t.columns)
-        if (c.empty()) Fail({t.source, lineno, ""}, "empty column name in header");
+      for (std::size_t i = 0; i < t.columns.size(); ++i) {
+        if (t.columns[i].empty()) Fail({t.source, lineno, ""}, "empty column name in header");
+        for (std::size_t k = 0; k < i; ++k)
+          if (t.columns[k] == t.columns[i])
+            Fail({t.source, lineno, t.columns[i]}, "column {} repeats column {}", i + 1, k + 1);
+      }
       have_header = true;
       continue;
     }
