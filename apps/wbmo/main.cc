@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include <fmt/format.h>
 
@@ -88,6 +89,12 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const wbmo::Error& e) {
     std::fprintf(stderr, "wbmo: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // The readers bound every count they allocate for; this is a safety net.
+    std::fprintf(stderr,
+                 "wbmo: error: out of memory (std::bad_alloc): a count or size in the input may "
+                 "be far too large\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wbmo: error: %s\n", e.what());

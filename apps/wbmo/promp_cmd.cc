@@ -170,7 +170,13 @@ void RunFit(const PrompOptions& o) {
   }
 }
 
+// Largest number of CSV rows (samples x phases) `promp sample` writes.
+constexpr long kMaxSampleRows = 10000000;
+
 void RunSample(const PrompOptions& o) {
+  if (static_cast<long>(o.n) * o.points > kMaxSampleRows)
+    Fail({"", 0, "--n"}, "--n {} x --points {} = {} rows: at most {} (the CSV is held in memory)",
+         o.n, o.points, static_cast<long>(o.n) * o.points, kMaxSampleRows);
   const ProMP p = promp::LoadProMP(o.input);
   Rng rng(o.seed);
   const Mat w = p.SampleWeights(o.n, rng);
