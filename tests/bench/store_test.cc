@@ -127,6 +127,12 @@ TEST_F(UnitFiles, NotAnObjectIsRerunWithAWarningNamingTheFile) {
   EXPECT_EQ(UnitRecordProblem(ReadJsonFile(unit_), nullptr), "");
 }
 
+TEST_F(UnitFiles, ANumberBeyondDoublesRangeIsRerunWithAWarning) {
+  const auto [run, err] = RerunWith("{\"F_star\": -5e030847079154391204}");
+  EXPECT_EQ(run, 1);
+  EXPECT_THAT(err, AllOf(HasSubstr(unit_.string()), HasSubstr("not valid JSON")));
+}
+
 TEST_F(UnitFiles, ARecordWithoutItsResultIsRerun) {
   json stripped = good_;
   stripped.erase("F_star");

@@ -118,7 +118,7 @@ nlohmann::json ReadJsonFile(const fs::path& file) {
   ss << in.rdbuf();
   try {
     return nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers beyond double's range
     Fail({file.string(), 0, ""}, "not valid JSON: {}", e.what());
   }
 }
@@ -229,7 +229,7 @@ json ParseUnitRecord(const std::string& text, const std::string& file, const Uni
   json record;
   try {
     record = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax, and numbers beyond double's range
     Fail({file, 0, ""}, "not valid JSON: {}", e.what());
   }
   const std::string problem = UnitRecordProblem(record, unit);

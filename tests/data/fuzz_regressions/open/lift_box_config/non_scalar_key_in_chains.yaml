@@ -1,0 +1,120 @@
+# The lift-box experiment of Gomes et al. 2019 (Humanoids), Section IV, in one file:
+# squat, grasp a 1 kg box on the floor in front, stand up with it. Loaded by
+# task::LoadLiftBoxConfig (unknown keys and out-of-range values are errors naming the key).
+# Paths are relative to this file. Units: m, s, kg, rad unless the key says otherwise.
+
+robot: ../models/icub                  # robot.yaml + icub.xml (box = mocap body `box`)
+
+demonstrations:
+  manifest: ../data/demos/manifest.yaml  # ids r1.. (group straight), s1.. (group bent)
+  retargeting:            # Eq. 10 (retarget::RetargetOptions)
+    samples: 100          # phase samples per demonstration
+    chains: {waist: [leg], com: [leg], [arm, trunk]: hands}  # k = robot / human lengths
+    # Eq. 10's "relative position w.r.t. a base link": the hand's motion relative to the
+    # pelvis is scaled by k_hands, the pelvis's own motion by k_waist (retarget/retarget.h).
+    hands_relative_to: pelvis
+
+# ProMPs (Eqs. 5-9): one ProMP over the four trajectories of every initial set.
+promp:
+  n_basis: 5              # n_bf (Eq. 14)
+  width: 0                # h of Eq. 7; 0 = promp::Basis::DefaultWidth(5) = 0.0124
+  ridge: 1.0e-6           # ridge regression lambda per demonstration
+  prior_variance: 1.0e-4  # covariance prior, (1 cm)^2
+
+# Which trajectory drives which task axis (world frame). Eqs. 11-12: the right hand
+# follows the same X and Z as the left; hand Y, CoM Y, the waist's X, Y... are held or free
+# as the controller config says.
+# Names are the demonstration columns; the retargeted hands share X and Z (Eqs. 11-12), so
+# the right hand's ProMP drives both.
+trajectories:
+  waist_z: [Waist.z]
+  com_x: [CoM.x]
+  rhand_x: [LeftHand.x, RightHand.x]
+  rhand_z: [LeftHand.z, RightHand.z]
+
+# Eq. 14: the optimized weights, x = [w_waist_z (5); w_com_x (5)], and their bounds.
+variables:
+  - {trajectory: waist_z, lower: 0.0, upper: 1.0}
+  - {trajectory: com_x, lower: -0.5, upper: 0.5}
+
+# Initial sets (Table I): every demonstration alone (ridge fit of that demo, named by its
+# manifest id) and the ProMPs of manifest groups.
+sets:
+  single_demos: true
+  combined:
+    r_all: [straight]
+    s_all: [bent]
+    all: [straight, bent]
+
+# The whole-body controller (control::LoadControllerConfig), stack S_1 of Eq. 4. Task axes
+# as in the paper: Waist Z follows waist_z, its X, Y and orientation are free;
+# CoM X follows com_x, Y is held; hands X and Z follow the hand ProMP, Y is held; feet: full
+# pose held; Head: the neck joints held. Every held axis keeps its value at t = 0.
+controller:
+  control_period: 0.005   # s: 200 Hz (paper's robot: 100 Hz-1 kHz); see sim/rollout.h
+  # Gains and error saturation (max_error, 5 cm) as configs/controller_s1.yaml. Damped least
+  # squares eps I per level (Eq. 1's regularization). Level 2 (hands, CoM) takes the smallest
+  # eps of {1e-8, 1e-4, 3e-4, 1e-3} without a tick-to-tick limit cycle: at the bottom of the
+  # squat the hands cannot reach their references and, with eps_2 <= 1e-4, torso roll, shoulder
+  # roll and ankle roll alternate between two configurations every control tick (torso roll
+  # +-0.7 deg; mean |second difference| of the joint targets over the roll-out of `all`: 1.53
+  # mrad/tick with 1e-4, 0.20 with 3e-4). Level 1 keeps 1e-4 (10 s standing: 2 mm base drift,
+  # tests/sim/rollout_test.cc).
+  regularization: [1.0e-4, 3.0e-4]
+  tasks:
+    LeftFoot:  {type: frame, frame: left_foot, axes: [position, orientation], gain: 200}
+    RightFoot: {type: frame, frame: right_foot, axes: [position, orientation], gain: 200}
+    Head:      {type: joints, group: neck, gain: 10}
+    # Waist: Z only, as the paper names it (Section IV-A, "Z-Axis of the waist"): the pelvis
+    # pitches freely, as the recorded people's pelvis does (data/demos/README.md); level 1
+    # stays well posed (NOTES.md: yaw and roll stay within 0.01 deg over the roll-outs).
+    Waist:     {type: frame, frame: waist, axes: [z], gain: 20, max_error: 0.05}
+    LeftHand:  {type: frame, frame: left_hand, axes: [position], gain: 20, max_error: 0.05}
+    RightHand: {type: frame, frame: right_hand, axes: [position], gain: 20, max_error: 0.05}
+    CoM:       {type: com, axes: [x, y], gain: 20, max_error: 0.05}
+  stack: "(LeftFoot + RightFoot + Head + Waist) / (LeftHand + RightHand + CoM)"
+  limits:
+    joint_position: {enabled: true, margin: 0.0}   # Eq. 3
+    joint_velocity: {enabled: true, scale: 1.0}    # Eq. 2
+    com_support: {enabled: false}                  # not in the paper's controller
+
+rollout:
+  physics_dt: 0.001       # s, mj_step (must equal the model's timestep)
+  settle_time: 0.3        # s at home before t = 0 (not recorded)
+  duration: 4.0           # s, phase z = 0 -> 1
+  blend_time: 0.5         # s, references blend from the measured start into the ProMP
+  hold_time: 1.0          # s standing at the final references (counted in F)
+
+thresholds:
+  grasp: {x_min: 0.15, z_max: 0.30}  # Eqs. 15-16, both hands
+  return: {z_min: 0.40}              # Eq. 17, both hands, after the grasp
+  # "The robot must be standing up": a fall is what falling is (sim/rollout.h FallCriteria),
+  # the base sinking, another body on the floor, a foot in the air, the CoM far outside the
+  # support. No posture limit: a bent pelvis is a posture (`max_waist_tilt_deg` would add one).
+  standing:
+    min_waist_height: 0.25           # m
+    max_com_outside: 0.05            # m beyond the support polygon's edge
+    max_foot_air_time: 0.1           # s
+    no_other_contact: true           # only the soles may touch the floor
+    fall_penalty: 0.1                # added to the margin of a fall's cause per roll-out lost
+    margins: directional             # one margin per side, height, contact (task/lift_box.h)
+
+payload:
+  mass: 1.0               # kg, attached when Eqs. 15-16 first hold
+  in_com: true            # then part of the CoM the CoM task tracks and the margins judge
+
+# Eq. 13 weights v_i by joint group (robot.yaml groups); every other joint: default_weight.
+cost:
+  weights: {hips: 5, torso: 5, shoulders: 5, knees: 0.1, ankles: 0.1}
+  default_weight: 1
+  limit_torques: true     # tau of Eq. 13 includes the joint-limit constraint torque (no free load)
+
+# The benchmark campaign (Section IV-B, Table II), read by bench:: (`wbmo benchmark`):
+# every initial set x every algorithm x its seeds; each run has a budget of K roll-outs.
+optimization:
+  convergence_set: all   # Fig. 5 (the paper shows r_2; here r2's retargeted start falls)
+  trajectory_set: all    # Figs. 8-9 and the video
+  algorithms:
+    - {name: ags, label: AGS, budget: 2000}
+    - {name: cobyla, label: COBYLA, budget: 500}
+    - {name: ccmaes, label: CCMA-ES, budget: 500, runs: 30, initial_step: 0.1}
