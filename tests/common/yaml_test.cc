@@ -41,6 +41,19 @@ TEST(YamlMap, ErrorsNameFileLineAndKeyPath) {
   EXPECT_THAT(ErrorOf([&] { y.GetList<double>("a"); }), HasSubstr("expected a list"));
 }
 
+TEST(YamlMap, AListAsAKeyIsAnErrorNamingTheLine) {
+  // Found by the lift_box_config fuzzer: `[arm, trunk]: hands` escaped as a raw yaml-cpp
+  // "bad conversion" naming no file (tests/data/fuzz_regressions/lift_box_config/).
+  auto y = YamlMap::LoadString("chains:\n  waist: [leg]\n  [arm, trunk]: hands\n", "cfg.yaml");
+  const YamlMap chains = y.Map("chains");
+  try {
+    chains.Keys();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cfg.yaml:3: chains: a key must be a plain name"));
+  }
+}
+
 TEST(YamlMap, FinishRejectsUnknownKeys) {
   auto y = YamlMap::LoadString("a: 1\ntypo: 2\n", "cfg.yaml");
   y.Get<double>("a");

@@ -156,7 +156,10 @@ TEST(LiftBoxConfig, VariantChangesOnlyTheCampaignAndItsNamedOverrides) {
               HasSubstr("payload: unknown key"));
   EXPECT_THAT(variant("base: " + base + "\n"), HasSubstr("optimization"));
   EXPECT_THAT(variant("base: nowhere.yaml\noptimization: {}\n"),
-              HasSubstr("variant.yaml:1: base: no such file"));
+              HasSubstr("variant.yaml:1: base: '"));
+  EXPECT_THAT(variant("base: nowhere.yaml\noptimization: {}\n"), HasSubstr("does not exist"));
+  EXPECT_THAT(variant("base: " + dir.string() + "\noptimization: {}\n"),
+              HasSubstr("base: '" + dir.string() + "' is a directory"));
   std::ofstream(dir / "first.yaml") << "base: " << base << "\noptimization: {}\n";
   EXPECT_THAT(variant("base: first.yaml\noptimization: {}\n"),
               HasSubstr("must be a whole experiment"));
@@ -178,6 +181,16 @@ TEST(LiftBoxConfig, VariantChangesOnlyTheCampaignAndItsNamedOverrides) {
 
 TEST(LiftBoxConfig, MissingFileIsAnError) {
   EXPECT_THROW(LoadLiftBoxConfig("/nonexistent/lift_box.yaml"), Error);
+}
+
+TEST(LiftBoxConfig, ReferencedPathsAreNamedAtTheirKeys) {
+  // A manifest that is a directory, a robot that does not exist: the error names the key.
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["demonstrations"]["manifest"] = "../data"; }),
+              HasSubstr("demonstrations.manifest: '"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["demonstrations"]["manifest"] = "../data"; }),
+              HasSubstr("is a directory"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["robot"] = "../models/nobody"; }),
+              HasSubstr("robot: '"));
 }
 
 TEST(LiftBoxConfig, CostGroupsAreTheRobotsGroups) {

@@ -51,7 +51,7 @@ void RejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
   while (!todo.empty()) {
     const auto [node, path] = todo.back();
     todo.pop_back();
-    auto join = [&path](const std::string& key) { return path.empty() ? key : path + "." + key; };
+    auto join = [&p = path](const std::string& key) { return p.empty() ? key : p + "." + key; };
     if (node.IsSequence()) {
       for (std::size_t i = 0; i < node.size(); ++i)
         todo.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
@@ -117,7 +117,13 @@ bool YamlMap::Has(const std::string& key) const { return static_cast<bool>(node_
 
 std::vector<std::string> YamlMap::Keys() const {
   std::vector<std::string> keys;
-  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    // A key must be a plain scalar (`[arm, trunk]: hands` is a list used as a key).
+    if (!kv.first.IsScalar())
+      wbmo::Fail({file_.string(), LineOf(kv.first), path_},
+                 "a key must be a plain name, not a list or a mapping");
+    keys.push_back(kv.first.as<std::string>());
+  }
   return keys;
 }
 

@@ -96,7 +96,9 @@ Demonstration FromTable(const Table& t) {
   }
   d.robot = t.HasMeta("robot") ? t.Meta("robot") : "";
   d.com_source = t.HasMeta("com_source") ? t.Meta("com_source") : "";
-  for (const auto& [key, value] : t.meta) {
+  for (const auto& entry : t.meta) {
+    const std::string& key = entry.first;
+    const std::string& value = entry.second;
     auto take = [&](const std::string& prefix, std::map<std::string, double>* out) {
       if (key.rfind(prefix, 0) == 0) (*out)[key.substr(prefix.size())] = t.MetaNumber(key);
     };

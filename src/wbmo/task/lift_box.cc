@@ -152,11 +152,11 @@ ErrorContext LiftBoxConfig::Where(const std::string& key) const {
 LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
   LiftBoxConfig c;
   c.file = root.file();
-  c.robot = root.GetPath("robot");
+  c.robot = root.GetInputPath("robot", YamlMap::PathKind::kFileOrDirectory);
   Remember(&c, root, "robot");
 
   const YamlMap demos = root.Map("demonstrations");
-  c.manifest = demos.GetPath("manifest");
+  c.manifest = demos.GetInputPath("manifest", YamlMap::PathKind::kFile);
   Remember(&c, demos, "manifest");
   if (demos.Has("retargeting")) {
     const YamlMap r = demos.Map("retargeting");
@@ -262,9 +262,8 @@ LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file) {
   // A variant: the experiment of `base` with its own campaign section (configs/quick.yaml)
   // and, for ablations, `overrides:` of named keys (configs/ablation/). Nothing else may be
   // changed, so what a variant changes is always written in it.
-  const std::filesystem::path base = root.GetPath("base");
-  if (!std::filesystem::exists(base)) root.Fail("base", "no such file: " + base.string());
-  const YamlMap base_map = YamlMap::LoadFile(base);
+  const std::filesystem::path base = root.GetInputPath("base", YamlMap::PathKind::kFile);
+  const YamlMap base_map = root.LoadReferenced("base");
   if (base_map.Has("base"))
     root.Fail("base", "the base config must be a whole experiment, not another variant");
   LiftBoxConfig c;
