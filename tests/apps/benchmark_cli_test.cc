@@ -179,6 +179,15 @@ TEST(BenchmarkCli, BadArgumentsAreErrors) {
                   "' --only-sets nope --no-plots");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("unknown set 'nope'"));
+  // An unknown set of a figure names the config file, its line and the key.
+  std::ofstream(dir / "figure_set.yaml") << "problem: {name: g06}\noptimization:\n"
+                                            "  convergence_set: nosuch\n  algorithms:\n"
+                                            "    - {name: cobyla, budget: 2}\n";
+  r = Wbmo("benchmark --config '" + (dir / "figure_set.yaml").string() + "' --out '" +
+           (dir / "o2").string() + "' --no-plots");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("figure_set.yaml:3: optimization.convergence_set: unknown set "
+                               "'nosuch'"));
   std::ofstream(dir / "bad.yaml") << "problem: {name: g06}\noptimization:\n  algorithms:\n"
                                      "    - {name: ags, budget: 0}\n";
   r = Wbmo("benchmark --config '" + (dir / "bad.yaml").string() + "' --out '" +

@@ -64,6 +64,8 @@ CampaignSpec ParseCampaignSpec(const YamlMap& m) {
       m.Has("feasibility_tolerance") ? m.GetInRange("feasibility_tolerance", 0.0, 1e3) : 0.0;
   spec.convergence_set = m.Get<std::string>("convergence_set", "");
   spec.trajectory_set = m.Get<std::string>("trajectory_set", "");
+  spec.convergence_where = m.Where("convergence_set");
+  spec.trajectory_where = m.Where("trajectory_set");
   const auto list = m.MapList("algorithms");
   if (list.empty()) m.Fail("algorithms", "expected at least one algorithm");
   std::set<std::string> seen;
@@ -230,22 +232,25 @@ double CampaignMemoryLimit() {
 
 namespace {
 
+// `where`: the key's config entry (file, line, optimization.<key>).
 std::string KnownSet(const std::string& set, const std::vector<std::string>& sets,
-                     const char* key) {
+                     const ErrorContext& where) {
   if (std::find(sets.begin(), sets.end(), set) == sets.end())
-    throw Error(fmt::format("optimization.{}: unknown set '{}' (sets: {})", key, set, Join(sets)));
+    Fail(where, "unknown set '{}' (sets: {})", set, Join(sets));
   return set;
 }
 
 }  // namespace
 
 std::string ConvergenceSet(const CampaignSpec& spec, const std::vector<std::string>& sets) {
-  if (!spec.convergence_set.empty()) return KnownSet(spec.convergence_set, sets, "convergence_set");
+  if (!spec.convergence_set.empty())
+    return KnownSet(spec.convergence_set, sets, spec.convergence_where);
   return sets.empty() ? std::string() : sets.front();
 }
 
 std::string TrajectorySet(const CampaignSpec& spec, const std::vector<std::string>& sets) {
-  if (!spec.trajectory_set.empty()) return KnownSet(spec.trajectory_set, sets, "trajectory_set");
+  if (!spec.trajectory_set.empty())
+    return KnownSet(spec.trajectory_set, sets, spec.trajectory_where);
   if (std::find(sets.begin(), sets.end(), "all") != sets.end()) return "all";
   return sets.empty() ? std::string() : sets.front();
 }

@@ -35,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wbmo/common/error.h"
 #include "wbmo/common/types.h"
 #include "wbmo/common/yaml.h"
 #include "wbmo/optim/optimizer.h"
@@ -69,6 +70,7 @@ struct CampaignSpec {
   double feasibility_tolerance = 0.0;
   std::string convergence_set;  // empty: the first set
   std::string trajectory_set;   // empty: "all" when present, else the first set
+  ErrorContext convergence_where, trajectory_where;  // their config entries (errors)
 
   // The result-affecting part (algorithms with every option, feasibility tolerance) as JSON,
   // keys sorted: what the config hash covers besides the problem's fingerprint.
