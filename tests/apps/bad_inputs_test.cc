@@ -4,8 +4,8 @@
 // key: no signal, no exit 0, no timeout (each run is bounded to 60 s). The unmutated bases in
 // tests/data/bad_inputs/base/ must pass, so that each mutation is what gets rejected.
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -60,9 +60,24 @@ std::vector<Case> Corpus() {
   return out;
 }
 
-std::string RegexEscape(const std::string& s) {
-  static const std::regex special(R"([.^$|()\[\]{}*+?\\])");
-  return std::regex_replace(s, special, R"(\$&)");
+// Whether `err` is "wbmo: error: <file>:<line>: ..." or "wbmo: error: <file>[:<line>]: <key>: ..."
+// (hand-written: GCC 12's std::regex trips -Werror=maybe-uninitialized in the ASan build).
+bool NamesFileAndLineOrKey(const std::string& err, const std::string& file) {
+  const std::string head = "wbmo: error: " + file;
+  if (err.rfind(head, 0) != 0) return false;
+  std::size_t at = head.size();
+  bool line = false;
+  if (at < err.size() && err[at] == ':' && at + 1 < err.size() &&
+      std::isdigit(static_cast<unsigned char>(err[at + 1]))) {
+    ++at;
+    while (at < err.size() && std::isdigit(static_cast<unsigned char>(err[at]))) ++at;
+    line = true;
+  }
+  if (err.compare(at, 2, ": ") != 0) return false;
+  if (line) return true;
+  // No line: a key must follow, "<key>: ".
+  const std::size_t key_end = err.find(": ", at + 2);
+  return key_end != std::string::npos && key_end > at + 2 && err.find(' ', at + 2) >= key_end;
 }
 
 class BadInput : public ::testing::TestWithParam<Case> {};
@@ -74,9 +89,7 @@ TEST_P(BadInput, ExitsOneWithOneLineNamingTheFileAndLineOrKey) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << r.err;
   // "wbmo: error: <file>:<line>: ..." or "wbmo: error: <file>[:<line>]: <key>: ...".
-  const std::regex names("^wbmo: error: " + RegexEscape(c.file.string()) +
-                         "(:[0-9]+: |(:[0-9]+)?: [^ ]+: )");
-  EXPECT_TRUE(std::regex_search(r.err, names)) << r.err;
+  EXPECT_TRUE(NamesFileAndLineOrKey(r.err, c.file.string())) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(Corpus()),
@@ -87,6 +100,15 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(Corpus()),
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return name;
                          });
+
+TEST(BadInputs, TheMessageCheckAcceptsFileLineOrKeyOnly) {
+  EXPECT_TRUE(NamesFileAndLineOrKey("wbmo: error: a.yaml:3: x: bad\n", "a.yaml"));
+  EXPECT_TRUE(NamesFileAndLineOrKey("wbmo: error: a.yaml:12: bad value\n", "a.yaml"));
+  EXPECT_TRUE(NamesFileAndLineOrKey("wbmo: error: a.json: sigma_w[0][0]: too big\n", "a.json"));
+  EXPECT_FALSE(NamesFileAndLineOrKey("wbmo: error: a.json: something went wrong\n", "a.json"));
+  EXPECT_FALSE(NamesFileAndLineOrKey("wbmo: error: b.yaml:3: x: bad\n", "a.yaml"));
+  EXPECT_FALSE(NamesFileAndLineOrKey("error: a.yaml:3: bad\n", "a.yaml"));
+}
 
 TEST(BadInputs, CorpusHasAtLeast80FilesInEveryFormat) {
   const std::vector<Case> all = Corpus();
