@@ -183,6 +183,19 @@ TEST(LiftBoxConfig, MissingFileIsAnError) {
   EXPECT_THROW(LoadLiftBoxConfig("/nonexistent/lift_box.yaml"), Error);
 }
 
+TEST(LiftBoxConfig, NewModelKeysRejectBadValuesNamingTheKey) {
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) {
+                r["demonstrations"]["retargeting"]["hands_relative_to"] = "chest";
+              }),
+              HasSubstr("demonstrations.retargeting.hands_relative_to: expected pelvis or floor"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["thresholds"]["standing"]["margins"] = "both"; }),
+              HasSubstr("thresholds.standing.margins: expected directional or combined"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["payload"]["in_com"] = "maybe"; }),
+              HasSubstr("payload.in_com"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["cost"]["limit_torques"] = 3.5; }),
+              HasSubstr("cost.limit_torques"));
+}
+
 TEST(LiftBoxConfig, ReferencedPathsAreNamedAtTheirKeys) {
   // A manifest that is a directory, a robot that does not exist: the error names the key.
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["demonstrations"]["manifest"] = "../data"; }),
