@@ -14,7 +14,6 @@
 #include <benchmark/benchmark.h>
 
 #include "wbmo/robot/robot_data.h"
-#include "wbmo/task/initial_sets.h"
 #include "wbmo/task/lift_box.h"
 
 namespace wbmo::task {
@@ -56,7 +55,7 @@ void BM_Rollout_LiftBox(benchmark::State& state) {
   }
   state.SetLabel(set);
   state.counters["mj_steps"] = PhysicsSteps(*task);
-  state.counters["ticks"] = worker.log().steps;
+  state.counters["ticks"] = worker.log().rollout.steps;
 }
 BENCHMARK(BM_Rollout_LiftBox)->Unit(benchmark::kMillisecond);
 

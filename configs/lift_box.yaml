@@ -88,7 +88,7 @@ rollout:
 thresholds:
   grasp: {x_min: 0.15, z_max: 0.30}  # Eqs. 15-16, both hands
   return: {z_min: 0.40}              # Eq. 17, both hands, after the grasp
-  # "The robot must be standing up": a fall is what falling is (sim/rollout.h FallCriteria),
+  # "The robot must be standing up": a fall is what falling is (task/lift_box/simulation.h),
   # the base sinking, another body on the floor, a foot in the air, the CoM far outside the
   # support. No posture limit: a bent pelvis is a posture (`max_waist_tilt_deg` would add one).
   standing:
@@ -97,10 +97,11 @@ thresholds:
     max_foot_air_time: 0.1           # s
     no_other_contact: true           # only the soles may touch the floor
     fall_penalty: 0.1                # added to the margin of a fall's cause per roll-out lost
-    margins: directional             # one margin per side, height, contact (task/lift_box.h)
+    margins: directional             # one margin per side, height, contact (lift_box/margins.h)
 
 payload:
   mass: 1.0               # kg, attached when Eqs. 15-16 first hold
+  body: box               # the MJCF mocap body drawn as the box (no degrees of freedom)
   in_com: true            # then part of the CoM the CoM task tracks and the margins judge
 
 # Eq. 13 weights v_i by joint group (robot.yaml groups); every other joint: default_weight.

@@ -58,14 +58,6 @@ nlohmann::json InfoJson(const robot::RobotModel& model) {
   for (const auto& [name, points] : model.chains())
     chains[name] = {{"points", points}, {"length", model.ChainLength(name)}};
   j["chains"] = chains;
-  if (model.payload_body() >= 0) {
-    const mjModel* m = model.mj();
-    const int b = model.payload_body();
-    j["payload"] = {
-        {"body", mj_id2name(m, mjOBJ_BODY, b)},
-        {"mass", m->body_mass[b]},
-        {"position", {m->body_pos[3 * b], m->body_pos[3 * b + 1], m->body_pos[3 * b + 2]}}};
-  }
   return j;
 }
 
@@ -94,14 +86,6 @@ void PrintInfo(const robot::RobotModel& model) {
   const Vec3 com = model.home_com();
   std::cout << fmt::format("    {:<11}    {:<12} ({:+.4f}, {:+.4f}, {:+.4f})\n", "CoM", "", com.x(),
                            com.y(), com.z());
-  if (model.payload_body() >= 0) {
-    const mjModel* m = model.mj();
-    const int b = model.payload_body();
-    std::cout << fmt::format(
-        "  payload: mocap body '{}', {:.3f} kg at ({:+.3f}, {:+.3f}, {:+.3f})\n",
-        mj_id2name(m, mjOBJ_BODY, b), m->body_mass[b], m->body_pos[3 * b], m->body_pos[3 * b + 1],
-        m->body_pos[3 * b + 2]);
-  }
   std::cout << "  chains:\n";
   for (const auto& [name, points] : model.chains()) {
     std::string list;

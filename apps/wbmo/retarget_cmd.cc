@@ -20,7 +20,7 @@
 #include "wbmo/retarget/manifest.h"
 #include "wbmo/retarget/retarget.h"
 #include "wbmo/robot/robot_model.h"
-#include "wbmo/task/initial_sets.h"
+#include "wbmo/task/lift_box/initial_sets.h"
 
 namespace wbmo::app {
 namespace {

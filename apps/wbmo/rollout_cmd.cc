@@ -26,7 +26,6 @@
 #include "wbmo/common/json.h"
 #include "wbmo/common/table.h"
 #include "wbmo/sim/render.h"
-#include "wbmo/task/initial_sets.h"
 #include "wbmo/task/lift_box.h"
 
 namespace wbmo::app {
@@ -173,8 +172,8 @@ void PrintEvaluation(const std::string& set, const task::Evaluation& e,
 }
 
 Table LogWithVerdict(const std::string& set, const task::Evaluation& e,
-                     const sim::RolloutLog& log) {
-  Table t = sim::LogTable(log);
+                     const task::LiftBoxLog& log) {
+  Table t = task::LogTable(log);
   t.SetMeta("set", set);
   t.SetMeta("cost", fmt::format("{:.6g}", e.cost));
   t.SetMeta("feasible", e.feasible ? "true" : "false");
@@ -196,13 +195,13 @@ void RunAllSets(const task::LiftBoxTask& t, bool json) {
   for (const auto& set : t.sets()) {
     const Vec x = t.StartPoint(set.name);
     const task::Evaluation e = worker.Evaluate(set, x);
-    all.push_back(EvaluationJson(set.name, e, t, x, worker.log()));
+    all.push_back(EvaluationJson(set.name, e, t, x, worker.log().rollout));
     if (!json) {
       std::cout << fmt::format("{:<7} {:>10} {:>9.3f}", set.name,
                                e.feasible ? "feasible" : "INFEASIBLE", e.cost);
       for (Eigen::Index i = 0; i < e.margins.size(); ++i)
         std::cout << fmt::format(" {:>+8.4f}", e.margins[i]);
-      std::cout << fmt::format(" {:>+9.3f}  {}\n", LargestLimitTorque(worker.log()).torque,
+      std::cout << fmt::format(" {:>+9.3f}  {}\n", LargestLimitTorque(worker.log().rollout).torque,
                                e.feasible ? "" : e.reason);
     }
   }
@@ -230,15 +229,17 @@ void Run(const RolloutOptions& o) {
   }
   task::LiftBoxWorker worker(t);
   const task::Evaluation e = worker.Evaluate(set, x);
-  const sim::RolloutLog& log = worker.log();
+  const task::LiftBoxLog& run = worker.log();
+  const sim::RolloutLog& log = run.rollout;
 
   std::string log_file = o.log;
   if (log_file.empty() && !o.plot.empty()) log_file = o.plot + ".csv";
-  if (!log_file.empty()) WriteCsv(log_file, LogWithVerdict(set.name, e, log));
+  if (!log_file.empty()) WriteCsv(log_file, LogWithVerdict(set.name, e, run));
   if (!o.plot.empty()) RunPlotScript("rollout.py", {log_file, o.plot, set.name});
   nlohmann::json out = EvaluationJson(set.name, e, *t, x, log);
   if (!o.video.empty()) {
-    const sim::VideoResult v = sim::WriteRolloutVideo(t->model(), log, o.video);
+    const sim::VideoResult v = sim::WriteRolloutVideo(
+        t->model(), log, o.video, task::VideoSceneOf(run, t->model(), t->config().scene));
     out["video"] = {{"file", o.video},
                     {"frames", v.frames},
                     {"ms_per_frame", 1e3 * v.seconds_per_frame},

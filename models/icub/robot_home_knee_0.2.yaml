@@ -2,9 +2,6 @@
 # source of every number). Angles in rad, torques in N m, velocities in rad/s.
 name: icub
 model: icub.xml
-# The 1 kg box of the lift task: a mocap body (no degrees of freedom), moved by the
-# roll-out, its weight applied on the hand bodies.
-payload: box
 
 # role -> MuJoCo site
 frames:

@@ -102,8 +102,8 @@ TEST(LiftBoxSource, EveryShippedVariantLoadsAndDiffersFromTheBaseOnlyAsItSays) {
       if (e.path().stem() == "today") {
         EXPECT_FALSE(c.directional_margins);
         EXPECT_FALSE(c.count_limit_torques);
-        EXPECT_FALSE(c.rollout.payload_in_com);
-        EXPECT_GT(c.rollout.fall.max_waist_tilt, 0.7);
+        EXPECT_FALSE(c.scene.payload_in_com);
+        EXPECT_GT(c.scene.fall.max_waist_tilt, 0.7);
         EXPECT_EQ(c.retargeting.hands_frame, retarget::HandsFrame::kFloor);
         EXPECT_FALSE(c.overrides.empty());
       }
@@ -112,8 +112,8 @@ TEST(LiftBoxSource, EveryShippedVariantLoadsAndDiffersFromTheBaseOnlyAsItSays) {
   EXPECT_GE(n, 9);
   EXPECT_TRUE(base.directional_margins);
   EXPECT_TRUE(base.count_limit_torques);
-  EXPECT_TRUE(base.rollout.payload_in_com);
-  EXPECT_EQ(base.rollout.fall.max_waist_tilt, 0.0);
+  EXPECT_TRUE(base.scene.payload_in_com);
+  EXPECT_EQ(base.scene.fall.max_waist_tilt, 0.0);
   EXPECT_EQ(base.retargeting.hands_frame, retarget::HandsFrame::kPelvis);
 }
 

@@ -146,12 +146,12 @@ TEST(IcubModel, ChainsFramesAndPayload) {
   EXPECT_THROW(model.FrameId("left_knee"), Error);
   EXPECT_EQ(model.frames().at("left_hand"), "l_palm");
 
-  // The payload: a 1 kg mocap box, no degrees of freedom, colliding with nothing,
-  // on the floor 0.20-0.25 m in front of the ankles.
+  // The lift task's box in the MJCF: a 1 kg mocap body, no degrees of freedom, colliding
+  // with nothing, on the floor 0.20-0.25 m in front of the ankles.
   const mjModel* m = model.mj();
-  const int box = model.payload_body();
+  const int box = mj_name2id(m, mjOBJ_BODY, "box");
   ASSERT_GE(box, 0);
-  EXPECT_GE(model.payload_mocap(), 0);
+  EXPECT_GE(m->body_mocapid[box], 0);
   EXPECT_EQ(m->body_jntnum[box], 0);
   EXPECT_NEAR(m->body_mass[box], 1.0, 1e-12);
   const int g = m->body_geomadr[box];
@@ -164,10 +164,8 @@ TEST(IcubModel, ChainsFramesAndPayload) {
   EXPECT_GE(box_x - ankle_x, 0.20);
   EXPECT_LE(box_x - ankle_x, 0.25);
   EXPECT_NEAR(data.mj()->xpos[3 * box + 2], 0.075, 1e-12);
-  // Hand bodies carry the hand sites.
-  EXPECT_EQ(m->site_bodyid[model.FrameId("left_hand")], model.hand_body(Side::kLeft));
-  EXPECT_EQ(m->site_bodyid[model.FrameId("right_hand")], model.hand_body(Side::kRight));
-  EXPECT_NE(model.hand_body(Side::kLeft), model.hand_body(Side::kRight));
+  // The hand sites are on different bodies (the box's weight goes to each).
+  EXPECT_NE(m->site_bodyid[model.FrameId("left_hand")], m->site_bodyid[model.FrameId("right_hand")]);
   EXPECT_GE(mj_name2id(m, mjOBJ_CAMERA, "side"), 0);
 }
 
@@ -236,7 +234,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing_limit.yaml", {"limits", "missing entry for joint 'neck_yaw'"}},
         BadCase{"torque_mismatch.yaml", {"limits.l_hip_pitch.torque", "differs"}},
         BadCase{"syntax_error.yaml", {"YAML syntax error"}},
-        BadCase{"payload_not_mocap.yaml", {"payload", "'chest' must be a mocap body"}},
         BadCase{"not_a_servo/robot.yaml", {"tiny.xml", "l_knee", "not a PD position servo"}, false},
         BadCase{"no_free_joint/robot.yaml", {"tiny.xml", "free joint"}, false}),
     [](const auto& param_info) {

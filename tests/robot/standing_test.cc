@@ -194,7 +194,7 @@ TEST(SquatReach, ServoedSquatHoldsTheBoxAndStaysStanding) {
 
   // 2 s smooth move to the squat, 0.5 s settle, then 1.5 s holding the 1 kg box's weight
   // on the hands.
-  const double box_weight = m->body_mass[model.payload_body()] * kGravity;
+  const double box_weight = m->body_mass[mj_name2id(m, mjOBJ_BODY, "box")] * kGravity;
   double max_ratio = 0.0;
   const int steps = 4000;
   for (int k = 0; k < steps; ++k) {
@@ -204,8 +204,8 @@ TEST(SquatReach, ServoedSquatHoldsTheBoxAndStaysStanding) {
     target = q0 + s * (q1 - q0);
     SetServoTargets(model, &data, target);
     if (t >= 2.5) {
-      for (Side side : {Side::kLeft, Side::kRight})
-        d->xfrc_applied[6 * model.hand_body(side) + 2] = -0.5 * box_weight;
+      for (const char* hand : {"left_hand", "right_hand"})
+        d->xfrc_applied[6 * m->site_bodyid[model.FrameId(hand)] + 2] = -0.5 * box_weight;
     }
     mj_step(m, d);
     JointTorques(model, data, tau);

@@ -56,7 +56,6 @@ TEST(Urdf, LoadsWithFreeJointServosAndSites) {
   EXPECT_NEAR(lf.y(), 0.05, 1e-9);
   EXPECT_NEAR(model.ChainLength("arm"), 0.28, 1e-9);
   EXPECT_GE(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
-  EXPECT_EQ(model.payload_body(), -1);
 }
 
 TEST(Urdf, StandsAndItsJacobiansMatchFiniteDifferences) {

@@ -23,14 +23,19 @@ TEST(Render, WritesAnMp4FromALog) {
   log.planned_steps = 30;
   log.nq = model.nq();
   log.nv = model.nv();
-  log.Allocate(static_cast<int>(model.joints().size()), 0);
+  log.Allocate(static_cast<int>(model.joints().size()));
   log.steps = 30;
+  MatRM box(30, 3);
   for (int k = 0; k < log.steps; ++k) {
     log.time[k] = k * log.control_period;
     log.qpos.row(k) = model.home_qpos().transpose();
-    log.p_box.row(k) << 0.19, 0.0, 0.075 + 0.002 * k;
-    log.payload[k] = k >= 15;
+    box.row(k) << 0.19, 0.0, 0.075 + 0.002 * k;
   }
+  // A prop along a path and a caption (what the lift-box task adds: the box, the grasp).
+  VideoScene scene;
+  scene.prop_mocap = 0;
+  scene.prop_path = &box;
+  scene.caption = [](int k) { return k >= 15 ? std::string("box grasped") : std::string(); };
   const std::string file =
       ::testing::TempDir() + "wbmo_render_" + std::to_string(::getpid()) + ".mp4";
   VideoOptions o;
@@ -38,7 +43,7 @@ TEST(Render, WritesAnMp4FromALog) {
   o.height = 240;
   VideoResult r;
   try {
-    r = WriteRolloutVideo(model, log, file, o);
+    r = WriteRolloutVideo(model, log, file, scene, o);
   } catch (const Error& e) {
     if (std::string(e.what()).find("OpenGL") != std::string::npos) GTEST_SKIP() << e.what();
     throw;
@@ -59,11 +64,16 @@ TEST(Render, RejectsBadRequests) {
   log.planned_steps = 1;
   log.nq = model.nq();
   log.nv = model.nv();
-  log.Allocate(static_cast<int>(model.joints().size()), 0);
+  log.Allocate(static_cast<int>(model.joints().size()));
   log.steps = 1;
   VideoOptions o;
   o.camera = "no_such_camera";
-  EXPECT_THROW(WriteRolloutVideo(model, log, "/tmp/x.mp4", o), Error);
+  EXPECT_THROW(WriteRolloutVideo(model, log, "/tmp/x.mp4", {}, o), Error);
+  MatRM short_path(0, 3);
+  VideoScene scene;
+  scene.prop_mocap = 0;
+  scene.prop_path = &short_path;  // fewer rows than ticks
+  EXPECT_THROW(WriteRolloutVideo(model, log, "/tmp/x.mp4", scene), Error);
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include "wbmo/common/rng.h"
-#include "wbmo/sim/payload.h"
 
 namespace wbmo::sim {
 namespace {
@@ -55,15 +54,6 @@ TEST(SignedDistanceToHull, MatchesBruteForceOnRandomPolygons) {
     const V2 q = p + V2(1e-3, -2e-3);
     EXPECT_LE(std::abs(Distance(pts, p) - Distance(pts, q)), (q - p).norm() + 1e-12);
   }
-}
-
-TEST(GraspViolation, IsTheWorseHandAndAxis) {
-  const GraspRegion g;  // x > 0.15, z < 0.30
-  EXPECT_NEAR(GraspViolation(g, Vec3(0.20, 0.1, 0.25), Vec3(0.20, -0.1, 0.25)), -0.05, 1e-12);
-  // Right hand too high by 0.1: the violation is 0.1 even though the left is inside.
-  EXPECT_NEAR(GraspViolation(g, Vec3(0.20, 0.1, 0.25), Vec3(0.20, -0.1, 0.40)), 0.10, 1e-12);
-  // Left hand not far enough forward by 0.05.
-  EXPECT_NEAR(GraspViolation(g, Vec3(0.10, 0.1, 0.25), Vec3(0.20, -0.1, 0.2)), 0.05, 1e-12);
 }
 
 }  // namespace

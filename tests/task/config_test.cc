@@ -56,10 +56,10 @@ TEST(LiftBoxConfig, ShippedConfigHasThePapersValues) {
   EXPECT_EQ(c.variables[1].trajectory, "com_x");
   EXPECT_EQ(c.variables[1].lower, -0.5);
   EXPECT_EQ(c.variables[1].upper, 0.5);
-  EXPECT_EQ(c.rollout.grasp.x_min, 0.15);
-  EXPECT_EQ(c.rollout.grasp.z_max, 0.30);
+  EXPECT_EQ(c.scene.grasp.x_min, 0.15);
+  EXPECT_EQ(c.scene.grasp.z_max, 0.30);
   EXPECT_EQ(c.return_z_min, 0.40);
-  EXPECT_EQ(c.rollout.payload_mass, 1.0);
+  EXPECT_EQ(c.scene.payload_mass, 1.0);
   EXPECT_EQ(c.physics_dt, 0.001);
   EXPECT_EQ(c.group_weights.at("hips"), 5.0);
   EXPECT_EQ(c.group_weights.at("torso"), 5.0);
@@ -130,7 +130,7 @@ TEST(LiftBoxConfig, QuickConfigIsTheSameExperiment) {
   EXPECT_EQ(quick.file, full.file);  // the experiment is the base's
   EXPECT_EQ(quick.robot, full.robot);
   EXPECT_EQ(quick.manifest, full.manifest);
-  EXPECT_EQ(quick.rollout.payload_mass, full.rollout.payload_mass);
+  EXPECT_EQ(quick.scene.payload_mass, full.scene.payload_mass);
   ASSERT_TRUE(quick.optimization.IsMap());
   YAML::Emitter a, b;
   a << full.optimization;
@@ -173,9 +173,9 @@ TEST(LiftBoxConfig, VariantChangesOnlyTheCampaignAndItsNamedOverrides) {
   std::ofstream(dir / "variant.yaml")
       << "base: " << base << "\noverrides: {payload.mass: 2}\noptimization: {}\n";
   const LiftBoxConfig changed = LoadLiftBoxConfig(dir / "variant.yaml");
-  EXPECT_EQ(changed.rollout.payload_mass, 2.0);
+  EXPECT_EQ(changed.scene.payload_mass, 2.0);
   EXPECT_THAT(changed.overrides, HasSubstr("payload.mass: 2"));
-  EXPECT_EQ(LoadLiftBoxConfig(kConfig).rollout.payload_mass, 1.0);
+  EXPECT_EQ(LoadLiftBoxConfig(kConfig).scene.payload_mass, 1.0);
   fs::remove_all(dir);
 }
 

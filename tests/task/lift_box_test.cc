@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "wbmo/task/initial_sets.h"
+#include "task/synthetic_task.h"
 #include "wbmo/task/lift_box.h"
 
 namespace wbmo::task {
@@ -15,31 +15,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::filesystem::path kConfig =
-    std::filesystem::path(WBMO_SOURCE_DIR) / "configs/lift_box.yaml";
-
-// The paper's experiment with one synthetic set whose hands reach the box region from a
-// moderate squat (waist down 15 cm, hands to X = 0.24, Z = 0.16) and come back up.
-std::shared_ptr<const LiftBoxTask> SyntheticTask(bool payload = true) {
-  LiftBoxConfig config = LoadLiftBoxConfig(kConfig);
-  config.rollout.payload_enabled = payload;
-  auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
-  Vec mean(20);
-  mean << 0.617, 0.56, 0.46, 0.56, 0.617,      // waist_z
-      -0.028, -0.028, -0.028, -0.028, -0.028,  // com_x
-      0.10, 0.18, 0.24, 0.18, 0.10,            // rhand_x
-      0.49, 0.32, 0.16, 0.34, 0.50;            // rhand_z
-  promp::ProMP p(promp::Basis(5), config.trajectories, mean, 1e-4 * Mat::Identity(20, 20),
-                 Vec::Constant(4, 1e-6), config.rollout.duration);
-  std::vector<InitialSet> sets;
-  sets.push_back({"synthetic", {}, {}, p});
-  return std::make_shared<const LiftBoxTask>(std::move(config), std::move(model), std::move(sets));
-}
-
-const std::shared_ptr<const LiftBoxTask>& Synthetic() {
-  static const auto task = SyntheticTask();
-  return task;
-}
+using fixtures::kConfig;
+using fixtures::Synthetic;
+using fixtures::SyntheticTask;
 
 TEST(LiftBoxTask, ExposesWhatAnOptimizerNeeds) {
   const auto& t = *Synthetic();
@@ -114,12 +92,13 @@ TEST(LiftBoxTask, CoMFarForwardIsAFall) {
 }
 
 // Mean |tau| of a joint group after the grasp.
-double MeanTorqueAfterGrasp(const LiftBoxTask& t, const sim::RolloutLog& log,
+double MeanTorqueAfterGrasp(const LiftBoxTask& t, const LiftBoxLog& log,
                             const std::string& group) {
   double sum = 0.0;
   int n = 0;
   for (int j : t.model().GroupJoints(group)) {
-    for (int k = log.grasp_step; k < log.steps; ++k, ++n) sum += std::abs(log.tau(k, j));
+    for (int k = log.grasp_step; k < log.rollout.steps; ++k, ++n)
+      sum += std::abs(log.rollout.tau(k, j));
   }
   return sum / n;
 }
@@ -148,12 +127,12 @@ TEST(LiftBoxTask, AfterTheGraspTheTasksCoMIncludesTheBox) {
   LiftBoxWorker worker(Synthetic());
   const Evaluation e = worker.Evaluate("synthetic", t.StartPoint("synthetic"));
   ASSERT_GE(e.grasp_step, 0);
-  const sim::RolloutLog& log = worker.log();
+  const LiftBoxLog& log = worker.log();
   robot::RobotData d(t.model());
-  const double M = t.model().Mass(), m = t.config().rollout.payload_mass;
+  const double M = t.model().Mass(), m = t.config().scene.payload_mass;
   ASSERT_GT(m, 0.0);
   for (int k : {e.grasp_step / 2, e.grasp_step + 1, e.steps - 1}) {
-    const Eigen::VectorXd q = log.qpos.row(k).transpose();
+    const Eigen::VectorXd q = log.rollout.qpos.row(k).transpose();
     robot::ForwardKinematics(t.model(), &d, q);
     const Vec3 robot_com = robot::CenterOfMass(t.model(), d);
     const Vec3 got = log.com.row(k).transpose();

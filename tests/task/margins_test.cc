@@ -13,15 +13,16 @@ using ::testing::HasSubstr;
 
 // A log of n ticks with two joints; hands follow a synthetic lift: down from z = 0.45 to
 // z_low at x = x_low around the middle, back up to z_high at the end.
-sim::RolloutLog SyntheticLog(int n, double x_low, double z_low, double z_high) {
-  sim::RolloutLog log;
-  log.planned_steps = n;
-  log.task_steps = n;
-  log.control_period = 0.01;
-  log.tau_max = Vec::Constant(2, 10.0);
-  log.joint_names = {"a", "b"};
-  log.Allocate(2, 0);
-  log.steps = n;
+LiftBoxLog SyntheticLog(int n, double x_low, double z_low, double z_high) {
+  LiftBoxLog log;
+  log.rollout.planned_steps = n;
+  log.rollout.task_steps = n;
+  log.rollout.control_period = 0.01;
+  log.rollout.tau_max = Vec::Constant(2, 10.0);
+  log.rollout.joint_names = {"a", "b"};
+  log.rollout.Allocate(2);
+  log.Allocate(n, 0);
+  log.rollout.steps = n;
   for (int k = 0; k < n; ++k) {
     const double s = static_cast<double>(k) / (n - 1);  // 0 -> 1
     const double down = std::sin(M_PI * s);             // 0 -> 1 -> 0
@@ -30,10 +31,10 @@ sim::RolloutLog SyntheticLog(int n, double x_low, double z_low, double z_high) {
     log.p_lhand.row(k) << x, 0.1, z;
     log.p_rhand.row(k) << x, -0.1, z;
     log.com_outside[k] = -0.03 + 0.01 * down;  // closest to the edge at the bottom: -0.02
-    log.tau.row(k) << 1.0, 2.0;
+    log.rollout.tau.row(k) << 1.0, 2.0;
     log.p_waist.row(k) << 0.0, 0.0, 0.45 - 0.1 * down;
     log.overshoot.row(k) << -0.05, -0.05, -0.1, -0.1;
-    log.time[k] = k * log.control_period;
+    log.rollout.time[k] = k * log.rollout.control_period;
   }
   return log;
 }
@@ -49,38 +50,38 @@ const MarginOptions kOptions = CombinedOptions();
 
 // The directional form (the default): [front, back, left, right, height, contact, grasp,
 // return, qp]. A CoM at (cx, cy) over a polygon spanning x in [-0.05, 0.08], y in [-0.1, 0.1].
-void SetSupport(sim::RolloutLog* log, int k, double cx, double cy) {
+void SetSupport(LiftBoxLog* log, int k, double cx, double cy) {
   log->overshoot.row(k) << cx - 0.08, -0.05 - cx, cy - 0.1, -0.1 - cy;
   log->com(k, 0) = cx;
   log->com(k, 1) = cy;
 }
 
 TEST(EffortCost, IsEquation13) {
-  sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
+  LiftBoxLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
   const Vec v = (Vec(2) << 5.0, 0.1).finished();
   // Per tick: ((5 * 1 / 10)^2 + (0.1 * 2 / 10)^2) / 2 = (0.25 + 0.0004) / 2.
-  EXPECT_NEAR(EffortCost(log, v, false), 5 * (0.25 + 0.0004) / 2, 1e-15);
+  EXPECT_NEAR(EffortCost(log.rollout, v, false), 5 * (0.25 + 0.0004) / 2, 1e-15);
 }
 
 TEST(EffortCost, PadsACutRollOutWithTorquesAtTheLimits) {
-  sim::RolloutLog log = SyntheticLog(10, 0.2, 0.2, 0.5);
+  LiftBoxLog log = SyntheticLog(10, 0.2, 0.2, 0.5);
   const Vec v = (Vec(2) << 5.0, 0.1).finished();
-  const double full = EffortCost(log, v, false);
-  log.steps = 4;
-  log.outcome = sim::Outcome::kFell;
+  const double full = EffortCost(log.rollout, v, false);
+  log.rollout.steps = 4;
+  log.rollout.outcome = sim::Outcome::kFell;
   const double per_tick = (0.25 + 0.0004) / 2;
   const double pad = (25.0 + 0.01) / 2;
-  EXPECT_NEAR(EffortCost(log, v, false), 4 * per_tick + 6 * pad, 1e-12);
-  EXPECT_GT(EffortCost(log, v, false), full);  // a fall never looks cheap
+  EXPECT_NEAR(EffortCost(log.rollout, v, false), 4 * per_tick + 6 * pad, 1e-12);
+  EXPECT_GT(EffortCost(log.rollout, v, false), full);  // a fall never looks cheap
 }
 
 TEST(EffortCost, RejectsMismatchedSizes) {
-  sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
-  EXPECT_THROW(EffortCost(log, Vec::Ones(3), false), Error);
+  LiftBoxLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
+  EXPECT_THROW(EffortCost(log.rollout, Vec::Ones(3), false), Error);
 }
 
 TEST(Margins, ReachableLiftIsFeasibleWithTheExpectedValues) {
-  sim::RolloutLog log = SyntheticLog(101, 0.25, 0.20, 0.50);
+  LiftBoxLog log = SyntheticLog(101, 0.25, 0.20, 0.50);
   const auto g = ComputeMargins(log, kOptions);
   EXPECT_NEAR(g[0], -0.02, 1e-12);  // stand: CoM 2 cm inside at worst
   // grasp: best tick (bottom, k = 50): max(0.15 - 0.25, 0.20 - 0.30) = -0.10
@@ -110,12 +111,12 @@ TEST(Margins, GraspNotReachedIsGradedByTheDistanceStillToGo) {
 TEST(Margins, ReturnIsMeasuredAfterTheGrasp) {
   // Hands end at 0.36 < 0.40 after the grasp: return margin +0.04 although they started
   // at 0.45 (before the grasp, which does not count).
-  sim::RolloutLog log = SyntheticLog(101, 0.25, 0.20, 0.36);
+  LiftBoxLog log = SyntheticLog(101, 0.25, 0.20, 0.36);
   const auto g = ComputeMargins(log, kOptions);
   EXPECT_NEAR(g[2], 0.04, 1e-12);
   // The lower hand counts: left up to 0.50, right only to 0.38.
   log = SyntheticLog(101, 0.25, 0.20, 0.50);
-  for (int k = 51; k < log.steps; ++k) log.p_rhand(k, 2) = std::min(log.p_rhand(k, 2), 0.38);
+  for (int k = 51; k < log.rollout.steps; ++k) log.p_rhand(k, 2) = std::min(log.p_rhand(k, 2), 0.38);
   EXPECT_NEAR(ComputeMargins(log, kOptions)[2], 0.02, 1e-12);
 }
 
@@ -127,12 +128,12 @@ TEST(Margins, ReturnWithoutGraspStartsAtTheBestGraspTick) {
 }
 
 TEST(Margins, FallIsInfeasibleAndEarlierFallsAreWorse) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
-  log.outcome = sim::Outcome::kFell;
-  log.reason = "fell at t = 0.60 s: waist height 0.20 m < 0.25 m";
-  log.steps = 60;
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  log.rollout.outcome = sim::Outcome::kFell;
+  log.rollout.reason = "fell at t = 0.60 s: waist height 0.20 m < 0.25 m";
+  log.rollout.steps = 60;
   const auto late = ComputeMargins(log, kOptions);
-  log.steps = 30;
+  log.rollout.steps = 30;
   const auto early = ComputeMargins(log, kOptions);
   EXPECT_GT(late[0], 0.0);  // even though the CoM stayed inside the polygon
   EXPECT_NEAR(late[0], 0.1 * 0.4, 1e-12);
@@ -145,7 +146,7 @@ TEST(Margins, FallIsInfeasibleAndEarlierFallsAreWorse) {
 }
 
 TEST(Margins, CoMOutsideThePolygonIsPositive) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
   log.com_outside[40] = 0.012;
   EXPECT_NEAR(ComputeMargins(log, kOptions)[0], 0.012, 1e-12);
   log.com_outside[41] = std::numeric_limits<double>::infinity();  // no support at all
@@ -153,10 +154,10 @@ TEST(Margins, CoMOutsideThePolygonIsPositive) {
 }
 
 TEST(Margins, QpFailureMarginIsTheLostFraction) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
-  log.outcome = sim::Outcome::kQpFailed;
-  log.reason = "QP failed at t = 0.25 s";
-  log.steps = 25;
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  log.rollout.outcome = sim::Outcome::kQpFailed;
+  log.rollout.reason = "QP failed at t = 0.25 s";
+  log.rollout.steps = 25;
   const auto g = ComputeMargins(log, kOptions);
   EXPECT_NEAR(g[3], 0.75, 1e-12);
   const Evaluation e = Summarize(log, Vec::Ones(2), kOptions, false);
@@ -165,9 +166,9 @@ TEST(Margins, QpFailureMarginIsTheLostFraction) {
 }
 
 TEST(Margins, EmptyLogIsInfeasibleEverywhereButFinite) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
-  log.steps = 0;
-  log.outcome = sim::Outcome::kFell;
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  log.rollout.steps = 0;
+  log.rollout.outcome = sim::Outcome::kFell;
   const auto g = ComputeMargins(log, kOptions);
   EXPECT_TRUE(g.allFinite());
   EXPECT_GT(g[0], 0.0);
@@ -188,20 +189,20 @@ TEST(Margins, NamesAreStable) {
 TEST(EffortCost, CountsTheJointLimitConstraintTorques) {
   // A joint resting on its stop: the actuator gives 0 and the limit carries 4 N m. The
   // paper's effort is what the joint carries, so with the limit counted it is not free.
-  sim::RolloutLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
+  LiftBoxLog log = SyntheticLog(5, 0.2, 0.2, 0.5);
   for (int k = 0; k < 5; ++k) {
-    log.tau.row(k) << 0.0, 2.0;
-    log.tau_limit.row(k) << 4.0, 0.0;
+    log.rollout.tau.row(k) << 0.0, 2.0;
+    log.rollout.tau_limit.row(k) << 4.0, 0.0;
   }
   const Vec v = Vec::Ones(2);
-  EXPECT_NEAR(EffortCost(log, v, false), 5 * (0.0 + 0.04) / 2, 1e-15);
-  EXPECT_NEAR(EffortCost(log, v, true), 5 * (0.16 + 0.04) / 2, 1e-15);
+  EXPECT_NEAR(EffortCost(log.rollout, v, false), 5 * (0.0 + 0.04) / 2, 1e-15);
+  EXPECT_NEAR(EffortCost(log.rollout, v, true), 5 * (0.16 + 0.04) / 2, 1e-15);
 }
 
 TEST(DirectionalMargins, CoMForwardViolatesTheFrontAndClearsTheBack) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
   const MarginOptions o;
-  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  for (int k = 0; k < log.rollout.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
   SetSupport(&log, 40, 0.11, 0.0);  // 3 cm ahead of the front edge
   Vec g = ComputeMargins(log, o);
   ASSERT_EQ(g.size(), 9);
@@ -210,7 +211,7 @@ TEST(DirectionalMargins, CoMForwardViolatesTheFrontAndClearsTheBack) {
   EXPECT_NEAR(g[2], -0.1, 1e-12);
   EXPECT_NEAR(g[3], -0.1, 1e-12);
   // And backwards: only the back margin is violated.
-  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  for (int k = 0; k < log.rollout.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
   SetSupport(&log, 40, -0.07, 0.0);
   g = ComputeMargins(log, o);
   EXPECT_NEAR(g[0], -0.08, 1e-12);
@@ -220,7 +221,7 @@ TEST(DirectionalMargins, CoMForwardViolatesTheFrontAndClearsTheBack) {
   EXPECT_THAT(e.reason, HasSubstr("back of the support polygon"));
   EXPECT_DOUBLE_EQ(e.margin("back"), 0.02);
   // Sideways.
-  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  for (int k = 0; k < log.rollout.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
   SetSupport(&log, 10, 0.0, 0.13);
   g = ComputeMargins(log, o);
   EXPECT_NEAR(g[2], 0.03, 1e-12);
@@ -228,7 +229,7 @@ TEST(DirectionalMargins, CoMForwardViolatesTheFrontAndClearsTheBack) {
 }
 
 TEST(DirectionalMargins, HeightAndContactAreGraded) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
   const MarginOptions o;  // min waist height 0.25 m, foot air time 0.1 s
   Vec g = ComputeMargins(log, o);
   EXPECT_NEAR(g[4], 0.25 - 0.35, 1e-4);  // the waist dips to 0.35 m (sampled)
@@ -239,28 +240,28 @@ TEST(DirectionalMargins, HeightAndContactAreGraded) {
 }
 
 TEST(DirectionalMargins, AFallIsChargedToTheMarginOfItsCause) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
   const MarginOptions o;
-  for (int k = 0; k < log.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
-  log.outcome = sim::Outcome::kFell;
-  log.steps = 60;
-  log.fall_cause = sim::FallCause::kSupport;
+  for (int k = 0; k < log.rollout.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  log.rollout.outcome = sim::Outcome::kFell;
+  log.rollout.steps = 60;
+  log.fall_cause = FallCause::kSupport;
   SetSupport(&log, 59, -0.11, 0.0);  // 6 cm behind: a fall backwards
   Vec g = ComputeMargins(log, o);
   EXPECT_NEAR(g[1], 0.06 + 0.1 * 0.4, 1e-12);  // back: overshoot + penalty for 40 % lost
   EXPECT_LT(g[0], 0.0);                        // front untouched
-  log.fall_cause = sim::FallCause::kContact;
+  log.fall_cause = FallCause::kContact;
   SetSupport(&log, 59, 0.0, 0.0);
   g = ComputeMargins(log, o);
   EXPECT_NEAR(g[5], 0.1 * 0.4, 1e-12);
   EXPECT_LT(g[1], 0.0);
-  log.fall_cause = sim::FallCause::kHeight;
+  log.fall_cause = FallCause::kHeight;
   g = ComputeMargins(log, o);
   EXPECT_NEAR(g[4], 0.1 * 0.4, 1e-12);  // max(0.25 - 0.35, 0) + penalty
 }
 
 TEST(DirectionalMargins, PostureMarginOnlyWithThePostureLimit) {
-  sim::RolloutLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
   MarginOptions o;
   o.max_waist_tilt = 0.5;
   log.waist_tilt[30] = 0.6;

@@ -19,7 +19,7 @@
 #include "wbmo/common/error.h"
 #include "wbmo/common/table.h"
 #include "wbmo/sim/render.h"
-#include "wbmo/task/initial_sets.h"
+#include "wbmo/task/lift_box/initial_sets.h"
 
 namespace wbmo::bench {
 namespace fs = std::filesystem;
@@ -235,10 +235,12 @@ void LiftBoxSource::WriteArtifacts(const json& units, const CampaignSpec& spec, 
   LiftBoxProblem problem(task_, set);
   problem.Evaluate(x0);
   const task::Evaluation e0 = problem.last();
-  const sim::RolloutLog log0 = problem.log();
+  const task::LiftBoxLog run0 = problem.log();
+  const sim::RolloutLog& log0 = run0.rollout;
   problem.Evaluate(best->x);
   const task::Evaluation e1 = problem.last();
-  const sim::RolloutLog log1 = problem.log();
+  const task::LiftBoxLog run1 = problem.log();
+  const sim::RolloutLog& log1 = run1.rollout;
   if (e1.cost != best->f_star)
     std::fprintf(stderr,
                  "benchmark: warning: re-running %s gives F = %.17g, the campaign recorded %.17g "
@@ -282,11 +284,12 @@ void LiftBoxSource::WriteArtifacts(const json& units, const CampaignSpec& spec, 
   if (videos) {
     json v = json::object();
     for (const auto& [name, log] :
-         {std::pair<std::string, const sim::RolloutLog*>{"initial", &log0}, {"best", &log1}}) {
+         {std::pair<std::string, const task::LiftBoxLog*>{"initial", &run0}, {"best", &run1}}) {
       const fs::path file = out / "videos" / fmt::format("{}_{}.mp4", set, name);
       try {
         fs::create_directories(file.parent_path());
-        const sim::VideoResult r = sim::WriteRolloutVideo(model, *log, file);
+        const sim::VideoResult r = sim::WriteRolloutVideo(
+            model, log->rollout, file, task::VideoSceneOf(*log, model, task_->config().scene));
         v[name] = {{"file", fs::relative(file, out).string()},
                    {"frames", r.frames},
                    {"backend", r.backend}};

@@ -41,7 +41,7 @@ class LiftBoxProblem : public optim::Problem {
 
   const std::string& set() const { return set_; }
   const task::Evaluation& last() const { return last_; }
-  const sim::RolloutLog& log() const { return worker_.log(); }
+  const task::LiftBoxLog& log() const { return worker_.log(); }
 
  private:
   std::shared_ptr<const task::LiftBoxTask> task_;

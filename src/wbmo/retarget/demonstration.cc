@@ -4,6 +4,7 @@
 
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/numbers.h"
+#include "wbmo/retarget/body_points.h"
 
 namespace wbmo::retarget {
 namespace {
@@ -13,7 +14,12 @@ std::string Num(double x) { return mocap::FormatNumber(x); }
 }  // namespace
 
 const std::vector<std::string>& Quantities() {
-  static const std::vector<std::string> q = {"waist", "com", "lhand", "rhand"};
+  static const std::vector<std::string> q = [] {
+    std::vector<std::string> names;
+    for (const BodyPoint& p : BodyPoints())
+      if (p.retargeted) names.emplace_back(p.name);
+    return names;
+  }();
   return q;
 }
 

@@ -25,7 +25,7 @@
 namespace wbmo::retarget {
 
 // The quantities and their column names: <quantity>_<x|y|z>, human_<quantity>_<x|y|z>.
-const std::vector<std::string>& Quantities();     // waist, com, lhand, rhand
+const std::vector<std::string>& Quantities();     // the retargeted body points (body_points.h)
 std::vector<std::string> DemonstrationColumns();  // phase + robot + human columns
 
 struct Demonstration {

@@ -5,6 +5,7 @@
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/body_model.h"
 #include "wbmo/mocap/floor_frame.h"
+#include "wbmo/retarget/body_points.h"
 
 namespace wbmo::retarget {
 namespace {
@@ -99,7 +100,7 @@ Demonstration Retarget(const mocap::Recording& input, const mocap::SkeletonRoles
     d.ratio[quantity] = r / h;
     d.chains[quantity] = names;
   }
-  for (const char* q : {"waist", "com", "lhand", "rhand"})
+  for (const std::string& q : Quantities())
     if (!robot.home_position.count(q))
       Fail({robot.name, 0, q}, "robot home position of '{}' is missing", q);
   for (const char* q : {"waist", "com", "hands"})
@@ -110,10 +111,14 @@ Demonstration Retarget(const mocap::Recording& input, const mocap::SkeletonRoles
   auto resample = [&](const Eigen::Matrix3Xd& x) {
     return mocap::ResampleOnPhase(x, rec.frame_rate, window.t0, window.t1, N);
   };
-  const Eigen::Matrix3Xd h_waist = resample(mocap::PointTrajectory(rec, roles.at("pelvis")));
-  const Eigen::Matrix3Xd h_com = resample(rec.com);
-  const Eigen::Matrix3Xd h_lhand = resample(mocap::PointTrajectory(rec, roles.at("left_hand")));
-  const Eigen::Matrix3Xd h_rhand = resample(mocap::PointTrajectory(rec, roles.at("right_hand")));
+  auto human = [&](const char* point) {
+    const char* role = FindBodyPoint(point).human_role;
+    return resample(role ? mocap::PointTrajectory(rec, roles.at(role)) : rec.com);
+  };
+  const Eigen::Matrix3Xd h_waist = human("waist");
+  const Eigen::Matrix3Xd h_com = human("com");
+  const Eigen::Matrix3Xd h_lhand = human("lhand");
+  const Eigen::Matrix3Xd h_rhand = human("rhand");
 
   // Eq. 10.
   auto eq10 = [&](const Eigen::Matrix3Xd& y_h, double k, const Vec3& y_r0) {

@@ -370,7 +370,6 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
       chain_points[chain] = points;
     }
   }
-  const std::string payload = y.Get<std::string>("payload", std::string());
   y.Finish();
 
   // Place the base: soles on the floor, sole-centre midpoint at the origin.
@@ -409,20 +408,6 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
   }
   mj_deleteData(d);
 
-  // Payload and hands.
-  if (!payload.empty()) {
-    r.payload_body_ = mj_name2id(m, mjOBJ_BODY, payload.c_str());
-    if (r.payload_body_ < 0)
-      y.Fail("payload",
-             fmt::format("no body named '{}' in {}", payload, r.model_file_.filename().string()));
-    r.payload_mocap_ = m->body_mocapid[r.payload_body_];
-    if (r.payload_mocap_ < 0)
-      y.Fail("payload", fmt::format("body '{}' must be a mocap body (mocap=\"true\") so that it "
-                                    "adds no degrees of freedom",
-                                    payload));
-  }
-  r.hand_body_[0] = m->site_bodyid[r.frame_ids_.at("left_hand")];
-  r.hand_body_[1] = m->site_bodyid[r.frame_ids_.at("right_hand")];
   return r;
 }
 

@@ -28,7 +28,6 @@
 
 namespace wbmo::robot {
 
-enum class Side { kLeft = 0, kRight = 1 };
 
 // The six frame roles every robot.yaml must map to MuJoCo sites.
 inline const std::vector<std::string>& FrameRoles() {
@@ -104,14 +103,6 @@ class RobotModel {
   // Sum of the distances between consecutive chain points at home, m; throws if unknown.
   double ChainLength(const std::string& chain) const;
 
-  // Body id of the payload named by robot.yaml's optional `payload:` key (a mocap body,
-  // e.g. the 1 kg box; -1 if none) and its index into mjData::mocap_pos / mocap_quat.
-  // Its weight is mj()->body_mass[payload_body()] * g.
-  int payload_body() const { return payload_body_; }
-  int payload_mocap() const { return payload_mocap_; }
-  // Body id that carries the hand site of a side (payload forces go there, xfrc_applied).
-  int hand_body(Side side) const { return hand_body_[static_cast<int>(side)]; }
-
   const std::filesystem::path& yaml_file() const { return yaml_file_; }
   const std::filesystem::path& model_file() const { return model_file_; }
   const std::string& name() const { return name_; }
@@ -135,9 +126,6 @@ class RobotModel {
   double height_ = 0.0;
   double com_height_ = 0.0;
   Vec3 home_com_ = Vec3::Zero();
-  int payload_body_ = -1;
-  int payload_mocap_ = -1;
-  int hand_body_[2] = {-1, -1};
   std::filesystem::path yaml_file_;
   std::filesystem::path model_file_;
   std::string name_;

@@ -277,7 +277,8 @@ void VideoWriter::Close() {
 // ---- Roll-out video ---------------------------------------------------------------------------
 
 VideoResult WriteRolloutVideo(const robot::RobotModel& model, const RolloutLog& log,
-                              const std::filesystem::path& file, const VideoOptions& options) {
+                              const std::filesystem::path& file, const VideoScene& scene,
+                              const VideoOptions& options) {
   if (log.steps <= 0) throw Error("the roll-out recorded no control tick: nothing to render");
   if (!(options.fps > 0)) throw Error("video fps must be positive");
   const mjModel* m = model.mj();
@@ -289,7 +290,10 @@ VideoResult WriteRolloutVideo(const robot::RobotModel& model, const RolloutLog& 
   OffscreenRenderer renderer(m, options.width, options.height);
   robot::RobotData data(model);
   mjData* d = data.mj();
-  const int box = model.payload_mocap();
+  const int prop = scene.prop_path ? scene.prop_mocap : -1;
+  if (prop >= m->nmocap || (prop >= 0 && (scene.prop_path->rows() < log.steps ||
+                                          scene.prop_path->cols() != 3)))
+    throw Error("video: the prop's path does not match the model or the log");
 
   const auto start = std::chrono::steady_clock::now();
   VideoWriter writer(file, options.width, options.height, options.fps);
@@ -301,12 +305,15 @@ VideoResult WriteRolloutVideo(const robot::RobotModel& model, const RolloutLog& 
     const int k = std::min(log.steps - 1, static_cast<int>(std::lround(t / log.control_period)));
     for (int i = 0; i < m->nq; ++i) d->qpos[i] = log.qpos(k, i);
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.0;
-    if (box >= 0) {
-      for (int i = 0; i < 3; ++i) d->mocap_pos[3 * box + i] = log.p_box(k, i);
+    if (prop >= 0) {
+      for (int i = 0; i < 3; ++i) d->mocap_pos[3 * prop + i] = (*scene.prop_path)(k, i);
     }
     mj_forward(m, d);
     std::string text = fmt::format("t = {:.2f} s", log.time[k]);
-    if (log.payload[k]) text += "   box grasped";
+    if (scene.caption) {
+      const std::string caption = scene.caption(k);
+      if (!caption.empty()) text += "   " + caption;
+    }
     if (k == log.steps - 1 && log.outcome != Outcome::kCompleted)
       text += fmt::format("   {}", OutcomeName(log.outcome));
     renderer.Render(d, camera, text, &rgb);

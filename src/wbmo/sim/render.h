@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,10 +85,19 @@ struct VideoResult {
   std::string backend;
 };
 
-// Replays a roll-out log (qpos and box position per control tick, the tick nearest each
-// frame time) and writes it as an MP4: the side camera follows the robot so the squat, the
-// box and the lift are visible; the overlay shows time, the grasp and the outcome.
+// What a task adds to the replay of its roll-out: a prop (a mocap body, e.g. the box) along a
+// recorded path, and a caption per tick.
+struct VideoScene {
+  int prop_mocap = -1;               // index into mjData::mocap_pos; -1: no prop
+  const MatRM* prop_path = nullptr;  // its position per control tick (3 columns, world, m)
+  std::function<std::string(int k)> caption;  // text after the time at tick k; may be empty
+};
+
+// Replays a roll-out log (qpos per control tick, the tick nearest each frame time) and writes
+// it as an MP4: the side camera follows the robot; the overlay shows the time, the scene's
+// caption and the outcome.
 VideoResult WriteRolloutVideo(const robot::RobotModel& model, const RolloutLog& log,
-                              const std::filesystem::path& file, const VideoOptions& options = {});
+                              const std::filesystem::path& file, const VideoScene& scene = {},
+                              const VideoOptions& options = {});
 
 }  // namespace wbmo::sim

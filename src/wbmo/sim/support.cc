@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "wbmo/sim/log.h"
 
 namespace wbmo::sim {
 namespace {

@@ -21,6 +21,10 @@
 
 namespace wbmo::sim {
 
+// Foot contact flags (SupportState::feet).
+inline constexpr std::uint8_t kLeftFootContact = 1;
+inline constexpr std::uint8_t kRightFootContact = 2;
+
 // Signed distance (m) of point p to the convex hull of n points (all in the ground plane):
 // > 0 outside (Euclidean distance to the hull), < 0 inside (minus the distance to the
 // nearest edge). A hull of 1 or 2 points (a point or a segment, zero area) gives the
@@ -29,7 +33,7 @@ namespace wbmo::sim {
 double SignedDistanceToHull(Eigen::Vector2d* points, int n, const Eigen::Vector2d& p);
 
 struct SupportState {
-  std::uint8_t feet = 0;     // kLeftFootContact | kRightFootContact (sim/log.h)
+  std::uint8_t feet = 0;     // kLeftFootContact | kRightFootContact
   int other_body = -1;       // a robot body other than the feet touching the floor, or -1
   int n_points = 0;          // foot-floor contact points
   int hull_points = 0;       // points the polygon was built from

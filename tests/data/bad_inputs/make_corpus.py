@@ -216,7 +216,7 @@ rob = once(rob, "model: icub.xml", "model: " + UP + "models/icub/icub.xml")
 write("base", "robot.yaml", rob)
 R = "robot"
 write(R, "duplicate_limit_joint.yaml", once(rob, "  l_knee:", "  l_hip_roll:       {torque: 1.0, velocity: 0.1}\n  l_knee:"))
-write(R, "duplicate_payload.yaml", once(rob, "payload: box\n", "payload: box\npayload: table\n"))
+write(R, "duplicate_name.yaml", once(rob, "name: icub\n", "name: icub\nname: other\n"))
 write(R, "duplicate_frame.yaml", once(rob, "  right_foot: r_sole\n", "  right_foot: r_sole\n  left_foot: r_sole\n"))
 write(R, "duplicate_group.yaml", once(rob, "  knees:", "  hips: [l_knee]\n  knees:"))
 write(R, "model_is_directory.yaml", once(rob, "models/icub/icub.xml", "models/icub"))

@@ -59,6 +59,7 @@ thresholds:
     margins: directional
 payload:
   mass: 1.0
+  body: box
   in_com: true
 cost:
   weights: {hips: 5, torso: 5, shoulders: 5, knees: 0.1, ankles: 0.1}

@@ -1,6 +1,5 @@
 name: icub
 model: ../../../../models/icub/icub.xml
-payload: box
 frames:
   left_foot: l_sole
   right_foot: r_sole

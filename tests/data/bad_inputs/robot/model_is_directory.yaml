@@ -1,6 +1,5 @@
 name: icub
 model: ../../../../models/icub
-payload: box
 frames:
   left_foot: l_sole
   right_foot: r_sole

@@ -5,15 +5,19 @@
 // added to the robot. Here the load is two external forces, 0.5 m g each, applied at the
 // hand frames (palm centres) through mjData::xfrc_applied of the hand bodies; the shared
 // mjModel is never written and the controller's model has no extra degree of freedom. The
-// box is a non-colliding mocap body that follows the hands, for the video only.
+// box is a non-colliding mocap body of the MJCF (named by the experiment config, not by the
+// robot model: the robot does not know what it carries) that follows the hands, for the
+// video only.
 #pragma once
+
+#include <string>
 
 #include <mujoco/mujoco.h>
 
 #include "wbmo/common/types.h"
 #include "wbmo/robot/robot_model.h"
 
-namespace wbmo::sim {
+namespace wbmo::task {
 
 // Eqs. 15-16: both hands in front (X > x_min) and low (Z < z_max), world frame, metres.
 struct GraspRegion {
@@ -36,9 +40,12 @@ void SetPointForce(const mjModel* m, mjData* d, int body, const Vec3& f_W, const
 // and the mocap body carried with the hands. Holds no pointer to mjData; every call takes it.
 class Payload {
  public:
-  Payload(const robot::RobotModel& model, double mass);
+  // `box_body`: the MJCF mocap body drawn as the box (the experiment config's payload.body;
+  // "" = none). Throws wbmo::Error naming the model file when it is missing or not mocap.
+  Payload(const robot::RobotModel& model, double mass, const std::string& box_body);
 
   bool attached() const { return attached_; }
+  int box_mocap() const { return box_mocap_; }  // index into mjData::mocap_pos, -1: none
   double mass() const { return mass_; }
 
   // Puts the box mocap body at its model position and clears the hand forces.
@@ -58,10 +65,10 @@ class Payload {
   double mass_;
   int hand_body_[2];
   int hand_site_[2];
-  int box_mocap_;
-  int box_body_;
+  int box_mocap_ = -1;
+  int box_body_ = -1;
   bool attached_ = false;
   Vec3 box_offset_ = Vec3::Zero();
 };
 
-}  // namespace wbmo::sim
+}  // namespace wbmo::task

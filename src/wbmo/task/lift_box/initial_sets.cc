@@ -1,4 +1,4 @@
-#include "wbmo/task/initial_sets.h"
+#include "wbmo/task/lift_box/initial_sets.h"
 
 #include <algorithm>
 #include <set>
@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "wbmo/promp/promp_io.h"
+#include "wbmo/retarget/body_points.h"
 #include "wbmo/retarget/manifest.h"
 #include "wbmo/robot/robot_data.h"
 
@@ -37,12 +38,12 @@ retarget::RobotTargets RobotTargetsOf(const robot::RobotModel& model) {
     t.chain_length[chain] = model.ChainLength(chain);
   robot::RobotData data(model);
   robot::ForwardKinematics(model, &data, model.home_qpos());
-  t.home_position["waist"] = robot::FramePose(model, data, model.FrameId("waist")).translation();
-  t.home_position["com"] = robot::CenterOfMass(model, data);
-  t.home_position["lhand"] =
-      robot::FramePose(model, data, model.FrameId("left_hand")).translation();
-  t.home_position["rhand"] =
-      robot::FramePose(model, data, model.FrameId("right_hand")).translation();
+  for (const retarget::BodyPoint& p : retarget::BodyPoints()) {
+    if (!p.retargeted) continue;
+    t.home_position[p.name] =
+        p.robot_frame ? robot::FramePose(model, data, model.FrameId(p.robot_frame)).translation()
+                      : robot::CenterOfMass(model, data);
+  }
   return t;
 }
 

@@ -15,7 +15,7 @@
 #include "wbmo/promp/promp.h"
 #include "wbmo/retarget/demonstration.h"
 #include "wbmo/robot/robot_model.h"
-#include "wbmo/task/lift_box.h"
+#include "wbmo/task/lift_box/config.h"
 
 namespace wbmo::task {
 
@@ -27,7 +27,8 @@ struct InitialSet {
 };
 
 // The robot side of retargeting (Eq. 10) from the model: chain lengths (robot.yaml chains)
-// and home positions of waist, CoM and both hands (world frame, m).
+// and the home position of every retargeted body point (retarget/body_points.h: waist, CoM,
+// both hands; world frame, m).
 retarget::RobotTargets RobotTargetsOf(const robot::RobotModel& model);
 
 // Retargets every manifest demonstration (config.manifest) to the robot with the config's

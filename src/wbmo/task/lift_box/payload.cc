@@ -1,8 +1,12 @@
-#include "wbmo/sim/payload.h"
+#include "wbmo/task/lift_box/payload.h"
 
 #include <algorithm>
 
-namespace wbmo::sim {
+#include <fmt/format.h>
+
+#include "wbmo/common/error.h"
+
+namespace wbmo::task {
 
 double GraspViolation(const GraspRegion& region, const Vec3& p_W_lhand, const Vec3& p_W_rhand) {
   const double left = std::max(region.x_min - p_W_lhand.x(), p_W_lhand.z() - region.z_max);
@@ -21,13 +25,22 @@ void SetPointForce(const mjModel* m, mjData* d, int body, const Vec3& f_W, const
   }
 }
 
-Payload::Payload(const robot::RobotModel& model, double mass)
+Payload::Payload(const robot::RobotModel& model, double mass, const std::string& box_body)
     : m_(model.mj()),
       mass_(mass),
-      hand_body_{model.hand_body(robot::Side::kLeft), model.hand_body(robot::Side::kRight)},
-      hand_site_{model.FrameId("left_hand"), model.FrameId("right_hand")},
-      box_mocap_(model.payload_mocap()),
-      box_body_(model.payload_body()) {}
+      hand_site_{model.FrameId("left_hand"), model.FrameId("right_hand")} {
+  for (int s = 0; s < 2; ++s) hand_body_[s] = m_->site_bodyid[hand_site_[s]];
+  if (box_body.empty()) return;
+  box_body_ = mj_name2id(m_, mjOBJ_BODY, box_body.c_str());
+  if (box_body_ < 0)
+    throw Error(fmt::format("the payload body '{}' is not in {}", box_body,
+                            model.model_file().filename().string()));
+  box_mocap_ = m_->body_mocapid[box_body_];
+  if (box_mocap_ < 0)
+    throw Error(fmt::format("the payload body '{}' of {} must be a mocap body (mocap=\"true\") so "
+                            "that it moves without degrees of freedom",
+                            box_body, model.model_file().filename().string()));
+}
 
 void Payload::Reset(mjData* d) {
   attached_ = false;
@@ -73,4 +86,4 @@ void Payload::Apply(mjData* d) {
   }
 }
 
-}  // namespace wbmo::sim
+}  // namespace wbmo::task
