@@ -20,7 +20,6 @@
 #include "wbmo/retarget/manifest.h"
 #include "wbmo/retarget/retarget.h"
 #include "wbmo/robot/robot_model.h"
-#include "wbmo/task/lift_box/initial_sets.h"
 
 namespace wbmo::app {
 namespace {
@@ -123,7 +122,7 @@ void Run(const RetargetCliOptions& o) {
   if (o.input.empty() == o.manifest.empty())
     throw Error("give either a recording file or --manifest (not both)");
   const auto model = robot::RobotModel::Load(o.robot);
-  const retarget::RobotTargets robot = task::RobotTargetsOf(model);
+  const retarget::RobotTargets robot = retarget::RobotTargetsOf(model);
   retarget::RetargetOptions ro;
   ro.samples = o.samples;
   std::vector<retarget::Demonstration> demos;

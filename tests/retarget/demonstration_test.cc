@@ -36,8 +36,9 @@ TEST(Demonstration, CsvRoundTripIsExact) {
   EXPECT_EQ(e.ratio, d.ratio);
   EXPECT_EQ(e.chains, d.chains);
   EXPECT_EQ(e.human_length, d.human_length);
-  EXPECT_EQ(e.columns, d.columns);
-  EXPECT_EQ(e.data, d.data);
+  EXPECT_EQ(e.phase, d.phase);
+  EXPECT_EQ(e.robot_position, d.robot_position);
+  EXPECT_EQ(e.human_position, d.human_position);
   // What the ProMP stage reads: phase, trajectory columns, duration.
   const Table t = ReadCsv(file);
   EXPECT_EQ(t.columns[0], "phase");
@@ -51,24 +52,33 @@ TEST(Demonstration, LoadRejectsBadFiles) {
   const auto file = Temp("bad.csv");
   const auto write = [&](const std::string& text) { std::ofstream(file) << text; };
   const std::string meta = "# id: x\n# duration: 2\n# window: 1:3\n# picking_hand: left\n";
-  const std::string cols = "phase,waist_z,com_x,lhand_x,lhand_z,rhand_x,rhand_z\n";
-  write(meta + cols + "0,1,1,1,1,1,1\n1,1,1,1,1,1,1\n");
+  // Every column of the layout: phase, then 24 positions (robot and human, 4 points, x y z).
+  std::string cols;
+  for (const auto& c : DemonstrationColumns()) cols += (cols.empty() ? "" : ",") + c;
+  cols += "\n";
+  const auto row = [](double z) {
+    std::string r = std::to_string(z);
+    for (int i = 0; i < 24; ++i) r += ",1";
+    return r + "\n";
+  };
+  write(meta + cols + row(0) + row(1));
   EXPECT_NO_THROW(LoadDemonstration(file));
-  write("# id: x\n# window: 1:3\n# picking_hand: left\n" + cols + "0,1,1,1,1,1,1\n1,1,1,1,1,1,1\n");
+  EXPECT_EQ(LoadDemonstration(file).Trajectory("human_rhand").cols(), 2);
+  write("# id: x\n# window: 1:3\n# picking_hand: left\n" + cols + row(0) + row(1));
   EXPECT_THROW(LoadDemonstration(file), Error);  // no duration
-  write(meta + "phase,waist_z\n0,1\n1,1\n");
+  write(meta + "phase,waist_x,waist_y,waist_z\n0,1,1,1\n1,1,1,1\n");
   try {
     LoadDemonstration(file);
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("missing column 'com_x'"));
   }
-  write(meta + cols + "0,1,1,1,1,1,1\n0.5,1,1,1,1,1,1\n");
+  write(meta + cols + row(0) + row(0.5));
   EXPECT_THROW(LoadDemonstration(file), Error);  // phase does not reach 1
-  write(meta + cols + "0,1,1,1,1,1,1\n0,1,1,1,1,1,1\n1,1,1,1,1,1,1\n");
+  write(meta + cols + row(0) + row(0) + row(1));
   EXPECT_THROW(LoadDemonstration(file), Error);  // phase not increasing
-  write("# id: x\n# duration: 2\n# window: 1:3\n# picking_hand: both\n" + cols +
-        "0,1,1,1,1,1,1\n1,1,1,1,1,1,1\n");
+  write("# id: x\n# duration: 2\n# window: 1:3\n# picking_hand: both\n" + cols + row(0) +
+        row(1));
   EXPECT_THROW(LoadDemonstration(file), Error);
   std::filesystem::remove(file);
 }

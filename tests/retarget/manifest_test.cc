@@ -66,7 +66,7 @@ TEST(Manifest, EveryEntryGivesAWellFormedDemonstration) {
     EXPECT_EQ(d.picking_hand, ex.hand);
     EXPECT_NEAR(d.frame_rate, 60.0, 1e-3);
     EXPECT_EQ(d.file_frame_rate, d.frame_rate);
-    EXPECT_TRUE(d.data.allFinite());
+    EXPECT_TRUE(d.AllFinite());
     // The robot hands go down towards the paper's grasp region (Eqs. 15-16: X > 0.15,
     // Z < 0.30) without going through the floor, and end above the return height (Eq. 17:
     // Z > 0.40).
@@ -135,7 +135,7 @@ TEST(Manifest, EarlierCmuSetStillGivesItsDemonstrations) {
     EXPECT_NEAR(d.t1, ex.t1, 0.3);
     EXPECT_EQ(d.picking_hand, ex.hand);
     EXPECT_NEAR(d.frame_rate, 30.0, 1e-3);
-    EXPECT_TRUE(d.data.allFinite());
+    EXPECT_TRUE(d.AllFinite());
   }
 }
 

@@ -65,8 +65,8 @@ TEST(Retarget, StartsAtTheRobotHomePosition) {
   const RobotTargets robot = test::IcubLikeTargets();
   const Demonstration d = Retarget(c.rec, c.roles, c.window, robot);
   ASSERT_EQ(d.samples(), 100);
-  EXPECT_EQ(d.phase()(0), 0.0);
-  EXPECT_EQ(d.phase()(99), 1.0);
+  EXPECT_EQ(d.phase(0), 0.0);
+  EXPECT_EQ(d.phase(99), 1.0);
   for (const auto& q : Quantities()) {
     const Eigen::Matrix3Xd y = d.Trajectory(q);
     EXPECT_LT((y.col(0) - robot.home_position.at(q)).norm(), 1e-12) << q;

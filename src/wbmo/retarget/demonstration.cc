@@ -31,30 +31,62 @@ std::vector<std::string> DemonstrationColumns() {
   return c;
 }
 
+namespace {
+
+// Splits a column name into (robot?, point, axis): "human_lhand_z" -> (false, "lhand", 2).
+bool ParseColumn(const std::string& name, bool* robot, std::string* point, int* axis) {
+  if (name.size() < 3 || name[name.size() - 2] != '_') return false;
+  const char a = name.back();
+  if (a < 'x' || a > 'z') return false;
+  *axis = a - 'x';
+  const std::string base = name.substr(0, name.size() - 2);
+  *robot = base.rfind("human_", 0) != 0;
+  *point = *robot ? base : base.substr(6);
+  return true;
+}
+
+}  // namespace
+
 bool Demonstration::HasColumn(const std::string& name) const {
-  for (const auto& c : columns)
-    if (c == name) return true;
-  return false;
+  if (name == "phase") return phase.size() > 0;
+  bool robot = true;
+  std::string point;
+  int axis = 0;
+  if (!ParseColumn(name, &robot, &point, &axis)) return false;
+  return (robot ? robot_position : human_position).count(point) > 0;
 }
 
 Vec Demonstration::Column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return data.col(static_cast<Eigen::Index>(i));
-  Fail({id, 0, name}, "demonstration has no column '{}'", name);
+  if (!HasColumn(name)) Fail({id, 0, name}, "demonstration has no column '{}'", name);
+  if (name == "phase") return phase;
+  bool robot = true;
+  std::string point;
+  int axis = 0;
+  ParseColumn(name, &robot, &point, &axis);
+  return (robot ? robot_position : human_position).at(point).row(axis).transpose();
 }
 
-Eigen::Matrix3Xd Demonstration::Trajectory(const std::string& quantity) const {
-  Eigen::Matrix3Xd t(3, samples());
-  t.row(0) = Column(quantity + "_x").transpose();
-  t.row(1) = Column(quantity + "_y").transpose();
-  t.row(2) = Column(quantity + "_z").transpose();
-  return t;
+const Eigen::Matrix3Xd& Demonstration::Trajectory(const std::string& quantity) const {
+  const bool human = quantity.rfind("human_", 0) == 0;
+  const auto& positions = human ? human_position : robot_position;
+  const auto it = positions.find(human ? quantity.substr(6) : quantity);
+  if (it == positions.end()) Fail({id, 0, quantity}, "demonstration has no trajectory '{}'", quantity);
+  return it->second;
+}
+
+bool Demonstration::AllFinite() const {
+  bool finite = phase.allFinite();
+  for (const auto* positions : {&robot_position, &human_position})
+    for (const auto& [point, p] : *positions) finite = finite && p.allFinite();
+  return finite;
 }
 
 Table ToTable(const Demonstration& d) {
   Table t;
-  t.columns = d.columns;
-  t.data = d.data;
+  t.columns = DemonstrationColumns();
+  t.data.resize(d.samples(), static_cast<Eigen::Index>(t.columns.size()));
+  for (Eigen::Index c = 0; c < t.data.cols(); ++c)
+    t.data.col(c) = d.Column(t.columns[static_cast<std::size_t>(c)]);
   t.SetMeta("id", d.id);
   t.SetMeta("source", d.source);
   t.SetMeta("duration", Num(d.duration));
@@ -113,13 +145,20 @@ Demonstration FromTable(const Table& t) {
     take("robot_length.", &d.robot_length);
     if (key.rfind("chains.", 0) == 0) d.chains[key.substr(7)] = value;
   }
-  d.columns = t.columns;
-  d.data = t.data;
-  if (d.columns.empty() || d.columns[0] != "phase")
+  if (t.columns.empty() || t.columns[0] != "phase")
     Fail({t.source, 0, ""}, "the first column must be 'phase'");
-  for (const char* c : {"waist_z", "com_x", "lhand_x", "lhand_z", "rhand_x", "rhand_z"})
-    if (!d.HasColumn(c)) Fail({t.source, 0, c}, "missing column '{}'", c);
-  const Vec z = d.phase();
+  for (const std::string& c : DemonstrationColumns())
+    if (!t.HasColumn(c)) Fail({t.source, 0, c}, "missing column '{}'", c);
+  d.phase = t.Column("phase");
+  for (const std::string& q : Quantities()) {
+    for (const bool robot : {true, false}) {
+      Eigen::Matrix3Xd p(3, t.data.rows());
+      for (int axis = 0; axis < 3; ++axis)
+        p.row(axis) = t.Column((robot ? "" : "human_") + q + "_" + "xyz"[axis]).transpose();
+      (robot ? d.robot_position : d.human_position)[q] = p;
+    }
+  }
+  const Vec& z = d.phase;
   if (z.size() < 2 || z(0) != 0.0 || z(z.size() - 1) != 1.0)
     Fail({t.source, 0, "phase"}, "phase must run from 0 to 1 ({} rows)", z.size());
   for (Eigen::Index i = 1; i < z.size(); ++i)

@@ -44,21 +44,28 @@ struct Demonstration {
   std::map<std::string, double> robot_length;  // chain -> m
   std::map<std::string, double> ratio;         // chain and quantity (waist, com, hands) -> k
   std::map<std::string, std::string> chains;   // quantity -> "arm+trunk"
-  std::vector<std::string> columns;            // columns[0] == "phase"
-  Mat data;                                    // samples x columns
+  // The trajectories on the phase: N samples z_k, and per retargeted body point (Quantities())
+  // its 3 x N positions, the robot's (Eq. 10, world frame) and the human's (floor frame,
+  // unscaled), in m.
+  Vec phase;
+  std::map<std::string, Eigen::Matrix3Xd> robot_position;
+  std::map<std::string, Eigen::Matrix3Xd> human_position;
 
-  int samples() const { return static_cast<int>(data.rows()); }
+  int samples() const { return static_cast<int>(phase.size()); }
+  // A column of the CSV layout (header comment): "phase", "waist_z", "human_lhand_x", ...
   bool HasColumn(const std::string& name) const;
   // Column by name; throws wbmo::Error naming the demonstration when absent.
   Vec Column(const std::string& name) const;
-  Vec phase() const { return Column("phase"); }
-  // 3 x N trajectory of "waist", "human_lhand", ...
-  Eigen::Matrix3Xd Trajectory(const std::string& quantity) const;
+  // 3 x N trajectory of "waist", "human_lhand", ...; throws when absent.
+  const Eigen::Matrix3Xd& Trajectory(const std::string& quantity) const;
+  bool AllFinite() const;
 };
 
+// The CSV layout (file boundary only: the pipeline passes Demonstration itself).
 Table ToTable(const Demonstration& demo);
 // Throws wbmo::Error naming the file: missing metadata (id, duration, window,
-// picking_hand), missing columns, a phase not going 0 -> 1 strictly increasing.
+// picking_hand), a missing column of DemonstrationColumns(), a phase not going 0 -> 1
+// strictly increasing.
 Demonstration FromTable(const Table& table);
 
 void SaveDemonstration(const std::filesystem::path& file, const Demonstration& demo);

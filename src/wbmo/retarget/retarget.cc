@@ -6,6 +6,7 @@
 #include "wbmo/mocap/body_model.h"
 #include "wbmo/mocap/floor_frame.h"
 #include "wbmo/retarget/body_points.h"
+#include "wbmo/robot/robot_data.h"
 
 namespace wbmo::retarget {
 namespace {
@@ -140,15 +141,27 @@ Demonstration Retarget(const mocap::Recording& input, const mocap::SkeletonRoles
   const Eigen::Matrix3Xd r_lhand = D.colwise() + robot.home_position.at("lhand");
   const Eigen::Matrix3Xd r_rhand = D.colwise() + robot.home_position.at("rhand");
 
-  d.columns = DemonstrationColumns();
-  d.data.resize(N, static_cast<Eigen::Index>(d.columns.size()));
-  for (int k = 0; k < N; ++k) d.data(k, 0) = static_cast<double>(k) / (N - 1);
-  const Eigen::Matrix3Xd* blocks[] = {&r_waist, &r_com, &r_lhand, &r_rhand,
-                                      &h_waist, &h_com, &h_lhand, &h_rhand};
-  Eigen::Index col = 1;
-  for (const auto* b : blocks)
-    for (int axis = 0; axis < 3; ++axis) d.data.col(col++) = b->row(axis).transpose();
+  d.phase.resize(N);
+  for (int k = 0; k < N; ++k) d.phase[k] = static_cast<double>(k) / (N - 1);
+  d.robot_position = {{"waist", r_waist}, {"com", r_com}, {"lhand", r_lhand}, {"rhand", r_rhand}};
+  d.human_position = {{"waist", h_waist}, {"com", h_com}, {"lhand", h_lhand}, {"rhand", h_rhand}};
   return d;
+}
+
+retarget::RobotTargets RobotTargetsOf(const robot::RobotModel& model) {
+  retarget::RobotTargets t;
+  t.name = model.name();
+  for (const auto& [chain, points] : model.chains())
+    t.chain_length[chain] = model.ChainLength(chain);
+  robot::RobotData data(model);
+  robot::ForwardKinematics(model, &data, model.home_qpos());
+  for (const retarget::BodyPoint& p : retarget::BodyPoints()) {
+    if (!p.retargeted) continue;
+    t.home_position[p.name] =
+        p.robot_frame ? robot::FramePose(model, data, model.FrameId(p.robot_frame)).translation()
+                      : robot::CenterOfMass(model, data);
+  }
+  return t;
 }
 
 }  // namespace wbmo::retarget

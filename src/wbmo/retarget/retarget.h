@@ -38,8 +38,7 @@
 // in one-handed, cross-body reaches (the 13_29 bend-overs move the picking hand 0.9 m
 // across the body), and a mirrored or shared Y has no counterpart in a one-handed pick.
 //
-// The retarget library takes the robot side as plain data (it may not include the
-// robot module); apps/wbmo/retarget_cmd.cc fills RobotTargets from a RobotModel.
+// The robot side is plain data (RobotTargets); RobotTargetsOf fills it from a RobotModel.
 #pragma once
 
 #include <map>
@@ -51,6 +50,7 @@
 #include "wbmo/mocap/recording.h"
 #include "wbmo/mocap/skeleton.h"
 #include "wbmo/retarget/demonstration.h"
+#include "wbmo/robot/robot_model.h"
 
 namespace wbmo::retarget {
 
@@ -59,6 +59,11 @@ struct RobotTargets {
   std::map<std::string, double> chain_length;  // m: leg, arm, trunk
   std::map<std::string, Vec3> home_position;   // m, world frame: waist, com, lhand, rhand
 };
+
+// The robot side of retargeting (Eq. 10) from the model: chain lengths (robot.yaml chains)
+// and the home position of every retargeted body point (body_points.h: waist, CoM, both
+// hands; world frame, m).
+RobotTargets RobotTargetsOf(const robot::RobotModel& model);
 
 // What the hands' displacement is measured against (header comment).
 enum class HandsFrame { kPelvis, kFloor };

@@ -5,20 +5,21 @@
 
 #include <fmt/format.h>
 
-#include "wbmo/promp/promp_io.h"
-#include "wbmo/retarget/body_points.h"
 #include "wbmo/retarget/manifest.h"
-#include "wbmo/robot/robot_data.h"
 
 namespace wbmo::task {
 namespace {
 
+// The ProMP stage's view of a retargeted demonstration: the phase and the named trajectories
+// (columns such as waist_z, rhand_x), the duration.
 promp::Demonstration ToPrompDemo(const retarget::Demonstration& demo,
                                  const std::vector<std::string>& names) {
-  Table table = retarget::ToTable(demo);
-  if (table.source.empty()) table.source = "demonstration " + demo.id;
-  promp::Demonstration d = promp::ToDemonstration(table, names);
+  promp::Demonstration d;
   d.id = demo.id;
+  d.phase = demo.phase;
+  d.values.resize(demo.samples(), static_cast<Eigen::Index>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    d.values.col(static_cast<Eigen::Index>(i)) = demo.Column(names[i]);
   d.duration = demo.duration;
   return d;
 }
@@ -31,26 +32,10 @@ promp::ProMP FitSet(const LiftBoxConfig& config, const std::vector<promp::Demons
 
 }  // namespace
 
-retarget::RobotTargets RobotTargetsOf(const robot::RobotModel& model) {
-  retarget::RobotTargets t;
-  t.name = model.name();
-  for (const auto& [chain, points] : model.chains())
-    t.chain_length[chain] = model.ChainLength(chain);
-  robot::RobotData data(model);
-  robot::ForwardKinematics(model, &data, model.home_qpos());
-  for (const retarget::BodyPoint& p : retarget::BodyPoints()) {
-    if (!p.retargeted) continue;
-    t.home_position[p.name] =
-        p.robot_frame ? robot::FramePose(model, data, model.FrameId(p.robot_frame)).translation()
-                      : robot::CenterOfMass(model, data);
-  }
-  return t;
-}
-
 std::vector<retarget::Demonstration> LoadDemonstrations(const LiftBoxConfig& config,
                                                         const robot::RobotModel& model) {
   const retarget::Manifest manifest = retarget::LoadManifest(config.manifest);
-  const retarget::RobotTargets targets = RobotTargetsOf(model);
+  const retarget::RobotTargets targets = retarget::RobotTargetsOf(model);
   std::vector<retarget::Demonstration> demos;
   for (const auto& entry : manifest.entries)
     demos.push_back(retarget::MakeDemonstration(entry, targets, config.retargeting));

@@ -26,11 +26,6 @@ struct InitialSet {
   promp::ProMP promp;               // over config.trajectories, duration = config duration
 };
 
-// The robot side of retargeting (Eq. 10) from the model: chain lengths (robot.yaml chains)
-// and the home position of every retargeted body point (retarget/body_points.h: waist, CoM,
-// both hands; world frame, m).
-retarget::RobotTargets RobotTargetsOf(const robot::RobotModel& model);
-
 // Retargets every manifest demonstration (config.manifest) to the robot with the config's
 // retargeting options. Throws wbmo::Error naming the manifest entry on failure.
 std::vector<retarget::Demonstration> LoadDemonstrations(const LiftBoxConfig& config,
