@@ -10,7 +10,6 @@ fig8_trajectories, fig9_torques (.png and .svg). A figure whose data is missing 
 with a note; the script fails only on unreadable input.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -28,6 +27,7 @@ except ImportError:  # a python3 without Debian's matplotlib first on PATH (e.g.
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import wbmo_table  # noqa: E402
 
 COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
 
@@ -169,17 +169,6 @@ def figs6_7(results, out_dir, formats):
         print("campaign.py: no feasible initial set, Fig. 7 skipped", file=sys.stderr)
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = [line for line in f if not line.startswith("#")]
-    reader = csv.reader(rows)
-    header = next(reader)
-    data = np.array([[float(x) for x in r] for r in reader if r], dtype=float)
-    if data.size == 0:
-        data = np.zeros((0, len(header)))
-    return header, data
-
-
 def series(header, prefix_filter):
     """Columns 'series:trajectory' or 'algorithm:seed:trajectory' -> dict."""
     out = {}
@@ -196,7 +185,8 @@ def fig8_trajectories(results_dir, results, out_dir, formats):
         print("campaign.py: no trajectories.csv (problem without trajectories), Fig. 8 skipped",
               file=sys.stderr)
         return
-    header, data = read_csv(path)
+    table = wbmo_table.read_table(path)
+    header, data = table.columns, table.array()
     labels = results["campaign"].get("labels", {})
     t = data[:, header.index("t")]
     trajectories = [h.split(":")[1] for h in header if h.startswith("initial:")]
@@ -240,7 +230,8 @@ def fig9_torques(results_dir, results, out_dir, formats):
         print("campaign.py: no torques.csv (problem without roll-outs), Fig. 9 skipped",
               file=sys.stderr)
         return
-    header, data = read_csv(path)
+    table = wbmo_table.read_table(path)
+    header, data = table.columns, table.array()
     t = data[:, header.index("t")]
     # Columns "<run>:<group>:<joint>", run in {initial, optimized}.
     groups = []

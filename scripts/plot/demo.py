@@ -6,7 +6,6 @@ the offset), and the robot trajectories y_r = k (y_h - y_h(0)) + y_r(0), over th
 usage: demo.py <demo.csv> <out.png>
   demo.csv: written by `wbmo retarget --out` (src/wbmo/retarget/demonstration.h)
 """
-import csv
 import os
 import sys
 
@@ -21,30 +20,14 @@ except ImportError:  # a python3 first on PATH without matplotlib: use Debian's
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_demo(path):
-    meta, header, rows = {}, None, []
-    with open(path, newline="") as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            if line.startswith("#"):
-                key, _, value = line[1:].partition(":")
-                meta[key.strip()] = value.strip()
-            elif header is None:
-                header = next(csv.reader([line]))
-            else:
-                rows.append([float(x) for x in next(csv.reader([line]))])
-    cols = {name: [r[i] for r in rows] for i, name in enumerate(header)}
-    return meta, cols
+import wbmo_table  # noqa: E402
 
 
 def main(argv):
     if len(argv) != 3:
         sys.exit(__doc__)
-    meta, c = read_demo(argv[1])
+    table = wbmo_table.read_table(argv[1])
+    meta, c = table.meta, table.by_name()
     z = c["phase"]
     pick = meta.get("picking_hand", "left")
     other = "right" if pick == "left" else "left"

@@ -6,41 +6,24 @@ usage: promp.py <band.csv> <demos.csv> <out.png>
   band.csv:  phase, <traj>_mean, <traj>_std, ...   (written by `wbmo promp fit --plot`)
   demos.csv: demo, phase, <traj>, ...               ('# ids: r1,r2,...' names the demos)
 """
-import csv
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_csv(path):
-    meta, header, rows = {}, None, []
-    with open(path, newline="") as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            if line.startswith("#"):
-                key, _, value = line[1:].partition(":")
-                meta[key.strip()] = value.strip()
-            elif header is None:
-                header = next(csv.reader([line]))
-            else:
-                rows.append([float(x) for x in next(csv.reader([line]))])
-    cols = {name: [r[i] for r in rows] for i, name in enumerate(header)}
-    return meta, header, cols
+import wbmo_table  # noqa: E402
 
 
 def main(argv):
     if len(argv) != 4:
         sys.exit(__doc__)
     _, band_path, demos_path, out_path = argv
-    band_meta, band_header, band = read_csv(band_path)
-    demo_meta, _, demos = read_csv(demos_path)
-    names = [c[: -len("_mean")] for c in band_header if c.endswith("_mean")]
-    ids = demo_meta.get("ids", "").split(",")
+    band_table, demos_table = wbmo_table.read_table(band_path), wbmo_table.read_table(demos_path)
+    band_meta, band = band_table.meta, band_table.by_name()
+    demos = demos_table.by_name()
+    names = [c[: -len("_mean")] for c in band_table.columns if c.endswith("_mean")]
+    ids = demos_table.meta.get("ids", "").split(",")
     n = len(names)
     ncols = min(n, 3)
     nrows = (n + ncols - 1) // ncols

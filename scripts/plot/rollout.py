@@ -15,34 +15,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def read_table(path):
-    meta = {}
-    header = None
-    rows = []
-    with open(path) as f:
-        for line in f:
-            line = line.rstrip("\n")
-            if not line:
-                continue
-            if line.startswith("#"):
-                key, _, value = line[1:].strip().partition(":")
-                meta[key.strip()] = value.strip()
-            elif header is None:
-                header = line.split(",")
-            else:
-                rows.append([float(v) for v in line.split(",")])
-    if header is None:
-        sys.exit(f"rollout.py: {path}: no header line")
-    data = np.array(rows).reshape(-1, len(header))
-    return meta, {name: data[:, i] for i, name in enumerate(header)}, header
+import wbmo_table  # noqa: E402
 
 
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
-    meta, col, header = read_table(sys.argv[1])
+    try:
+        table = wbmo_table.read_table(sys.argv[1])
+    except wbmo_table.TableError as e:
+        sys.exit(f"rollout.py: {e}")
+    meta, col, header = table.meta, table.arrays(), table.columns
     title = sys.argv[3] if len(sys.argv) > 3 else meta.get("set", "")
     t = col["t"]
     grasp_t = None

@@ -7,16 +7,11 @@ straight and the feet flat), the largest waist, hand-Z and CoM-X tracking errors
 Usage: scripts/report/reachability.py LOG_DIR [--straight-leg 0.621] [sets...] > table.md
 """
 import argparse
-import csv
+import sys
 from pathlib import Path
 
-
-def read_log(path):
-    lines = Path(path).read_text().splitlines()
-    meta = {l[2:].split(":", 1)[0]: l.split(":", 1)[1].strip() for l in lines if l.startswith("# ")}
-    rows = list(csv.reader(l for l in lines if not l.startswith("#")))
-    header, data = rows[0], [[float(x) for x in r] for r in rows[1:]]
-    return meta, {name: [r[i] for r in data] for i, name in enumerate(header)}
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "plot"))
+import wbmo_table  # noqa: E402
 
 
 def main():
@@ -31,7 +26,8 @@ def main():
           "| max CoM X error, m | outcome |")
     print("|---|---|---|---|---|---|---|---|")
     for s in sets:
-        meta, c = read_log(Path(a.logs) / f"{s}.csv")
+        log = wbmo_table.read_table(Path(a.logs) / f"{s}.csv")
+        meta, c = log.meta, log.by_name()
         dt = float(meta["control_period"])
         err = lambda ref, got: max(abs(x - y) for x, y in zip(c[ref], c[got]))
         wr = c["ref:Waist.z"]
