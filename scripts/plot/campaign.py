@@ -169,6 +169,17 @@ def figs6_7(results, out_dir, formats):
         print("campaign.py: no feasible initial set, Fig. 7 skipped", file=sys.stderr)
 
 
+def read_optional(results_dir, name, why, figure):
+    """results_dir/name as (header, data array), or None with a note when the problem did not
+    write it (why) and the figure is skipped."""
+    path = os.path.join(results_dir, name)
+    if not os.path.exists(path):
+        print(f"campaign.py: no {name} ({why}), {figure} skipped", file=sys.stderr)
+        return None
+    table = wbmo_table.read_table(path)
+    return table.columns, table.array()
+
+
 def series(header, prefix_filter):
     """Columns 'series:trajectory' or 'algorithm:seed:trajectory' -> dict."""
     out = {}
@@ -180,13 +191,10 @@ def series(header, prefix_filter):
 
 
 def fig8_trajectories(results_dir, results, out_dir, formats):
-    path = os.path.join(results_dir, "trajectories.csv")
-    if not os.path.exists(path):
-        print("campaign.py: no trajectories.csv (problem without trajectories), Fig. 8 skipped",
-              file=sys.stderr)
+    table = read_optional(results_dir, "trajectories.csv", "problem without trajectories", "Fig. 8")
+    if table is None:
         return
-    table = wbmo_table.read_table(path)
-    header, data = table.columns, table.array()
+    header, data = table
     labels = results["campaign"].get("labels", {})
     t = data[:, header.index("t")]
     trajectories = [h.split(":")[1] for h in header if h.startswith("initial:")]
@@ -225,13 +233,10 @@ def fig8_trajectories(results_dir, results, out_dir, formats):
 
 
 def fig9_torques(results_dir, results, out_dir, formats):
-    path = os.path.join(results_dir, "torques.csv")
-    if not os.path.exists(path):
-        print("campaign.py: no torques.csv (problem without roll-outs), Fig. 9 skipped",
-              file=sys.stderr)
+    table = read_optional(results_dir, "torques.csv", "problem without roll-outs", "Fig. 9")
+    if table is None:
         return
-    table = wbmo_table.read_table(path)
-    header, data = table.columns, table.array()
+    header, data = table
     t = data[:, header.index("t")]
     # Columns "<run>:<group>:<joint>", run in {initial, optimized}.
     groups = []
