@@ -67,8 +67,9 @@ TEST(LiftBoxProblem, EvaluateIsTheTasksRollOutAndDeterministic) {
 }
 
 TEST(LiftBoxSource, SetsStartPointsAndFingerprint) {
-  YAML::Node section;
-  auto loaded = LoadLiftBoxSource(kConfig, &section);
+  CampaignSpec spec;
+  auto loaded = LoadLiftBoxSource(kConfig, &spec);
+  EXPECT_FALSE(spec.algorithms.empty());  // the campaign section, read with the experiment
   const auto& source = dynamic_cast<const LiftBoxSource&>(*loaded);
   EXPECT_EQ(source.SetNames(), Task()->SetNames());
   for (const auto& set : source.SetNames()) {

@@ -17,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::filesystem::path kConfig =
     std::filesystem::path(WBMO_SOURCE_DIR) / "configs/lift_box.yaml";
@@ -124,18 +125,28 @@ TEST(LiftBoxConfig, BadMappingsAreErrorsNamingTheKey) {
               HasSubstr("com_x drives CoM.z, but the controller has no CoM task controlling"));
 }
 
+// The campaign section's text as the loader hands it to its reader.
+CampaignSectionReader Keep(std::string* text) {
+  return [text](const YamlMap& section) {
+    YAML::Emitter e;
+    e << section.node();
+    *text = e.c_str();
+  };
+}
+
 TEST(LiftBoxConfig, QuickConfigIsTheSameExperiment) {
-  const LiftBoxConfig full = LoadLiftBoxConfig(kConfig);
-  const LiftBoxConfig quick = LoadLiftBoxConfig(kConfig.parent_path() / "quick.yaml");
+  std::string full_campaign, quick_campaign;
+  const LiftBoxConfig full = LoadLiftBoxConfig(kConfig, Keep(&full_campaign));
+  const LiftBoxConfig quick =
+      LoadLiftBoxConfig(kConfig.parent_path() / "quick.yaml", Keep(&quick_campaign));
   EXPECT_EQ(quick.file, full.file);  // the experiment is the base's
   EXPECT_EQ(quick.robot, full.robot);
   EXPECT_EQ(quick.manifest, full.manifest);
   EXPECT_EQ(quick.scene.payload_mass, full.scene.payload_mass);
-  ASSERT_TRUE(quick.optimization.IsMap());
-  YAML::Emitter a, b;
-  a << full.optimization;
-  b << quick.optimization;
-  EXPECT_NE(std::string(a.c_str()), std::string(b.c_str()));  // only the budgets differ
+  EXPECT_EQ(quick.experiment, full.experiment);
+  EXPECT_THAT(full.experiment, Not(HasSubstr("optimization")));
+  ASSERT_FALSE(quick_campaign.empty());
+  EXPECT_NE(full_campaign, quick_campaign);  // only the budgets differ
 }
 
 TEST(LiftBoxConfig, VariantChangesOnlyTheCampaignAndItsNamedOverrides) {

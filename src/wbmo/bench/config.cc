@@ -15,14 +15,7 @@ LoadedCampaign LoadCampaign(const std::filesystem::path& config) {
     root.Finish();
     return out;
   }
-  YAML::Node section;
-  auto lift_box = LoadLiftBoxSource(config, &section);
-  if (!section || section.IsNull())
-    Fail({config.string(), 0, "optimization"},
-         "the config has no campaign section (optimization: algorithms with budgets)");
-  if (!section.IsMap()) Fail({config.string(), 0, "optimization"}, "expected a mapping");
-  out.spec = ParseCampaignSpec(YamlMap(section, config, "optimization"));
-  out.source = std::move(lift_box);
+  out.source = LoadLiftBoxSource(config, &out.spec);
   return out;
 }
 

@@ -10,8 +10,6 @@
 #include <filesystem>
 #include <memory>
 
-#include <yaml-cpp/yaml.h>
-
 #include "wbmo/bench/campaign.h"
 
 namespace wbmo::bench {
@@ -25,9 +23,9 @@ struct LoadedCampaign {
 // `optimization` section.
 LoadedCampaign LoadCampaign(const std::filesystem::path& config);
 
-// The lift-box source of a task config and its raw `optimization` node (defined in
-// lift_box_problem.cc).
+// The lift-box source of a task config, the file read once (defined in lift_box_problem.cc).
+// With `spec`, the config's campaign section is parsed into it and must be present.
 std::unique_ptr<ProblemSource> LoadLiftBoxSource(const std::filesystem::path& config,
-                                                 YAML::Node* optimization);
+                                                 CampaignSpec* spec);
 
 }  // namespace wbmo::bench

@@ -8,16 +8,15 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
-#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "wbmo/bench/config.h"
 #include "wbmo/bench/store.h"
 #include "wbmo/common/error.h"
 #include "wbmo/common/table.h"
+#include "wbmo/common/yaml.h"
 #include "wbmo/sim/render.h"
 #include "wbmo/task/lift_box/initial_sets.h"
 
@@ -90,12 +89,8 @@ std::string FileDigest(const fs::path& file) {
 std::string LiftBoxSource::Fingerprint() const {
   const task::LiftBoxConfig& c = task_->config();
   std::ostringstream out;
-  // The config's content (comments and layout do not count), without the campaign section.
-  YAML::Node root = YAML::LoadFile(c.file.string());
-  root.remove("optimization");
-  YAML::Emitter emitter;
-  emitter << root;
-  out << "lift_box config\n" << emitter.c_str() << "\n";
+  // The experiment as read (comments and layout do not count), without the campaign section.
+  out << "lift_box config\n" << c.experiment << "\n";
   if (!c.overrides.empty()) out << "overrides\n" << c.overrides << "\n";
   // Robot model files.
   const fs::path robot_dir = fs::is_directory(c.robot) ? c.robot : c.robot.parent_path();
@@ -105,26 +100,25 @@ std::string LiftBoxSource::Fingerprint() const {
   std::sort(files.begin(), files.end());
   for (const auto& f : files)
     out << "robot " << fs::relative(f, robot_dir).string() << " " << FileDigest(f) << "\n";
-  // The manifest and every demonstration file it names.
+  // The manifest and every recording it names.
   out << "manifest " << FileDigest(c.manifest) << "\n";
-  try {
-    const YAML::Node manifest = YAML::LoadFile(c.manifest.string());
-    std::set<std::string> demo_files;
-    for (const auto& d : manifest["demonstrations"])
-      if (d["file"]) demo_files.insert(d["file"].as<std::string>());
-    for (const auto& f : demo_files)
-      out << "demo " << f << " " << FileDigest(c.manifest.parent_path() / f) << "\n";
-  } catch (const YAML::Exception&) {
-    // The task loader has validated the manifest; its digest above covers it anyway.
-  }
+  for (const auto& f : task_->demonstration_files())
+    out << "demo " << fs::relative(f, c.manifest.parent_path()).string() << " " << FileDigest(f)
+        << "\n";
   return out.str();
 }
 
 json LiftBoxSource::Versions() const { return {{"mujoco", mj_versionString()}}; }
 
-std::unique_ptr<ProblemSource> LoadLiftBoxSource(const fs::path& config, YAML::Node* optimization) {
-  auto task = task::LiftBoxTask::Load(config);
-  if (optimization != nullptr) *optimization = task->config().optimization;
+std::unique_ptr<ProblemSource> LoadLiftBoxSource(const fs::path& config, CampaignSpec* spec) {
+  bool has_campaign = false;
+  auto task = task::LiftBoxTask::Load(task::LoadLiftBoxConfig(config, [&](const YamlMap& section) {
+    has_campaign = true;
+    if (spec != nullptr) *spec = ParseCampaignSpec(section);
+  }));
+  if (spec != nullptr && !has_campaign)
+    Fail({config.string(), 0, "optimization"},
+         "the config has no campaign section (optimization: algorithms with budgets)");
   return std::make_unique<LiftBoxSource>(std::move(task));
 }
 

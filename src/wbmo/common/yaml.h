@@ -69,6 +69,8 @@ class YamlMap {
 
   const std::filesystem::path& file() const { return file_; }
   const std::string& path() const { return path_; }
+  // The mapping itself (e.g. to fingerprint what was read); reading it marks nothing used.
+  const YAML::Node& node() const { return node_; }
 
  private:
   YAML::Node Require(const std::string& key) const;

@@ -146,8 +146,22 @@ ErrorContext LiftBoxConfig::Where(const std::string& key) const {
   return {file.string(), 0, key};
 }
 
-LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
+namespace {
+
+// The experiment's canonical text: the mapping without its campaign section.
+std::string ExperimentText(const YAML::Node& root) {
+  YAML::Node copy = YAML::Clone(root);
+  copy.remove("optimization");
+  YAML::Emitter emitter;
+  emitter << copy;
+  return emitter.c_str();
+}
+
+}  // namespace
+
+LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root, const CampaignSectionReader& campaign) {
   LiftBoxConfig c;
+  c.experiment = ExperimentText(root.node());
   c.file = root.file();
   c.robot = root.GetInputPath("robot", YamlMap::PathKind::kFileOrDirectory);
   Remember(&c, root, "robot");
@@ -221,7 +235,10 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root) {
   payload.Finish();
   ParseCost(root.Map("cost"), &c);
 
-  c.optimization = root.Has("optimization") ? root.Node("optimization") : YAML::Node();
+  if (root.Has("optimization")) {
+    if (campaign) campaign(root.Map("optimization"));
+    (void)root.Node("optimization");
+  }
   root.Finish();
   return c;
 }
@@ -254,28 +271,30 @@ void ApplyOverrides(const YamlMap& variant, YAML::Node root) {
 
 }  // namespace
 
-LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file) {
+LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file,
+                                const CampaignSectionReader& campaign) {
   const YamlMap root = YamlMap::LoadFile(file);
-  if (!root.Has("base")) return ParseLiftBoxConfig(root);
+  if (!root.Has("base")) return ParseLiftBoxConfig(root, campaign);
   // A variant: the experiment of `base` with its own campaign section (configs/quick.yaml)
   // and, for ablations, `overrides:` of named keys (configs/ablation/). Nothing else may be
   // changed, so what a variant changes is always written in it.
-  const std::filesystem::path base = root.GetInputPath("base", YamlMap::PathKind::kFile);
+  (void)root.GetInputPath("base", YamlMap::PathKind::kFile);  // names a missing base at its key
   const YamlMap base_map = root.LoadReferenced("base");
   if (base_map.Has("base"))
     root.Fail("base", "the base config must be a whole experiment, not another variant");
   LiftBoxConfig c;
   if (root.Has("overrides")) {
-    YAML::Node node = YAML::LoadFile(base.string());
+    YAML::Node node = YAML::Clone(base_map.node());
     ApplyOverrides(root, node);
-    c = ParseLiftBoxConfig(YamlMap(node, base, ""));
+    c = ParseLiftBoxConfig(YamlMap(node, base_map.file(), ""));
     YAML::Emitter emitter;
     emitter << root.Node("overrides");
     c.overrides = emitter.c_str();
   } else {
     c = ParseLiftBoxConfig(base_map);
   }
-  c.optimization = root.Node("optimization");
+  const YamlMap optimization = root.Map("optimization");
+  if (campaign) campaign(optimization);
   root.Finish();  // any other key: "unknown key"
   return c;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -57,26 +58,36 @@ struct LiftBoxConfig {
   double default_weight = 1.0;                  // v_i of joints in no weighted group
   bool count_limit_torques = true;  // Eq. 13's tau includes the joint-limit constraint torques
   bool directional_margins = true;  // standing margins per side (header comment) or one
+  // The experiment as read (the whole config without its campaign section, a variant's
+  // overrides applied), as canonical YAML text: comments and layout do not count. What a
+  // campaign's fingerprint covers of the config (bench::LiftBoxSource::Fingerprint).
+  std::string experiment;
   // A variant's `overrides:` (dotted key -> value, applied to the base), as YAML text, for
-  // the fingerprint and the reports; empty for a whole experiment.
+  // the reports; empty for a whole experiment.
   std::string overrides;
   // Combined initial sets in config order: name -> manifest groups.
   std::vector<std::pair<std::string, std::vector<std::string>>> combined_sets;
   bool single_demo_sets = true;  // every demonstration is also a set (its id)
-  YAML::Node optimization;       // campaign section (algorithms, budgets, seeds): bench::
   // Where keys were, for errors found later (e.g. physics_dt vs the model): key -> context.
   std::map<std::string, ErrorContext> where;
 
   ErrorContext Where(const std::string& key) const;
 };
 
-// Loads and validates configs/lift_box.yaml. Unknown keys and out-of-range values throw
-// wbmo::Error naming the file, line and key. The `controller` section is control::'s
-// (control::LoadControllerConfig; its control_period is the roll-out's control tick);
-// `optimization` is plain data for bench::. A file with a `base: <experiment.yaml>` key holds
-// only `optimization`: the base's experiment with other campaign budgets (configs/quick.yaml);
-// `file` is then the base's path (the experiment's fingerprint is the base's).
-LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file);
-LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root);
+// Who reads the campaign section (`optimization:`: algorithms, budgets, seeds): bench's
+// campaign loader. Without a reader the section is accepted unread (a roll-out needs none).
+using CampaignSectionReader = std::function<void(const YamlMap& optimization)>;
+
+// Loads and validates configs/lift_box.yaml, reading the file once. Unknown keys and
+// out-of-range values throw wbmo::Error naming the file, line and key. The `controller`
+// section is control::'s (control::LoadControllerConfig; its control_period is the roll-out's
+// control tick); `optimization` goes to `campaign`. A file with a `base: <experiment.yaml>`
+// key holds only `optimization` and optional `overrides:`: the base's experiment with other
+// campaign budgets (configs/quick.yaml) or named keys changed (configs/ablation/); `file` is
+// then the base's path.
+LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file,
+                                const CampaignSectionReader& campaign = {});
+// The same on a loaded root mapping (which the caller may have read for other keys).
+LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root, const CampaignSectionReader& campaign = {});
 
 }  // namespace wbmo::task

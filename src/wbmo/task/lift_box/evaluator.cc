@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
+#include "wbmo/retarget/manifest.h"
 #include "wbmo/task/lift_box/cost.h"
 
 namespace wbmo::task {
@@ -85,10 +87,20 @@ struct LiftBoxTask::Pool {
 };
 
 std::shared_ptr<const LiftBoxTask> LiftBoxTask::Load(const std::filesystem::path& config_file) {
-  LiftBoxConfig config = LoadLiftBoxConfig(config_file);
+  return Load(LoadLiftBoxConfig(config_file));
+}
+
+std::shared_ptr<const LiftBoxTask> LiftBoxTask::Load(LiftBoxConfig config) {
   auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
-  std::vector<InitialSet> sets = BuildInitialSets(config, LoadDemonstrations(config, *model));
-  return std::make_shared<const LiftBoxTask>(std::move(config), std::move(model), std::move(sets));
+  const retarget::Manifest manifest = retarget::LoadManifest(config.manifest);
+  std::vector<InitialSet> sets =
+      BuildInitialSets(config, LoadDemonstrations(config, manifest, *model));
+  auto task =
+      std::make_shared<LiftBoxTask>(std::move(config), std::move(model), std::move(sets));
+  std::set<std::filesystem::path> files;
+  for (const auto& entry : manifest.entries) files.insert(entry.file);
+  task->demonstration_files_.assign(files.begin(), files.end());
+  return task;
 }
 
 LiftBoxTask::LiftBoxTask(LiftBoxConfig config, std::shared_ptr<const robot::RobotModel> model,

@@ -64,6 +64,8 @@ class LiftBoxTask {
   // Loads the config, the robot, retargets the manifest's demonstrations and fits the
   // initial sets. Throws wbmo::Error naming the file and key on any bad input.
   static std::shared_ptr<const LiftBoxTask> Load(const std::filesystem::path& config_file);
+  // The same from a loaded config (e.g. bench's campaign loader, which reads the file once).
+  static std::shared_ptr<const LiftBoxTask> Load(LiftBoxConfig config);
   // From parts (tests: synthetic sets). `model` must be the config's robot.
   LiftBoxTask(LiftBoxConfig config, std::shared_ptr<const robot::RobotModel> model,
               std::vector<InitialSet> sets);
@@ -93,6 +95,11 @@ class LiftBoxTask {
   // v_i of Eq. 13 per joint (robot joints order).
   const Vec& joint_weights() const { return v_; }
   const MarginOptions& margin_options() const { return margin_options_; }
+  // The recordings the manifest names (resolved paths, sorted; empty for a task built from
+  // parts), for fingerprints.
+  const std::vector<std::filesystem::path>& demonstration_files() const {
+    return demonstration_files_;
+  }
   // The roll-out channels (task axis <- trajectory index) of the config.
   const std::vector<Channel>& channels() const { return channels_; }
 
@@ -112,6 +119,7 @@ class LiftBoxTask {
   std::vector<Channel> channels_;
   MarginOptions margin_options_;
   std::vector<std::string> margin_names_;
+  std::vector<std::filesystem::path> demonstration_files_;
   std::unique_ptr<Pool> pool_;
 };
 

@@ -33,8 +33,8 @@ promp::ProMP FitSet(const LiftBoxConfig& config, const std::vector<promp::Demons
 }  // namespace
 
 std::vector<retarget::Demonstration> LoadDemonstrations(const LiftBoxConfig& config,
+                                                        const retarget::Manifest& manifest,
                                                         const robot::RobotModel& model) {
-  const retarget::Manifest manifest = retarget::LoadManifest(config.manifest);
   const retarget::RobotTargets targets = retarget::RobotTargetsOf(model);
   std::vector<retarget::Demonstration> demos;
   for (const auto& entry : manifest.entries)

@@ -14,6 +14,7 @@
 
 #include "wbmo/promp/promp.h"
 #include "wbmo/retarget/demonstration.h"
+#include "wbmo/retarget/manifest.h"
 #include "wbmo/robot/robot_model.h"
 #include "wbmo/task/lift_box/config.h"
 
@@ -26,9 +27,10 @@ struct InitialSet {
   promp::ProMP promp;               // over config.trajectories, duration = config duration
 };
 
-// Retargets every manifest demonstration (config.manifest) to the robot with the config's
-// retargeting options. Throws wbmo::Error naming the manifest entry on failure.
+// Retargets every demonstration of the manifest (config.manifest, loaded) to the robot with
+// the config's retargeting options. Throws wbmo::Error naming the manifest entry on failure.
 std::vector<retarget::Demonstration> LoadDemonstrations(const LiftBoxConfig& config,
+                                                        const retarget::Manifest& manifest,
                                                         const robot::RobotModel& model);
 
 // Table I from retargeted demonstrations (each with id and group). Throws wbmo::Error when
