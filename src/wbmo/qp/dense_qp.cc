@@ -450,6 +450,28 @@ class GoldfarbIdnani {
     tolerated_ = 0;
   }
 
+  // Warm start: holds the guessed constraints with equality where possible (rows first, then
+  // bounds; a constraint is skipped when the active set is full, it is fixed, has an infinite
+  // side, is already held or depends on the held ones), then drops those with negative
+  // multipliers. Returns the number of drops.
+  int WarmStart(const ActiveSet& guess) {
+    auto try_add = [&](int c) {
+      if (w_.q >= k_ || Fixed(c) || std::isinf(Rhs(c)) || Side(c) != 0) return;
+      ComputeD(c);
+      if (IndependentPart() <= opt_.rank_tolerance) return;
+      Add(c);
+    };
+    for (int i = 0; i < m_in_; ++i) {
+      if (guess.rows[i] == ActiveSide::kLower) try_add(2 * i);
+      if (guess.rows[i] == ActiveSide::kUpper) try_add(2 * i + 1);
+    }
+    for (int i = 0; i < nb_; ++i) {
+      if (guess.bounds[i] == ActiveSide::kLower) try_add(2 * m_in_ + 2 * i);
+      if (guess.bounds[i] == ActiveSide::kUpper) try_add(2 * m_in_ + 2 * i + 1);
+    }
+    return RestoreDualFeasibility();
+  }
+
   enum class Outcome { kOptimal, kInfeasible, kMaxIterations };
 
   // Main loop from the current (y, u, active set). `iterations` counts adds and drops.
@@ -551,59 +573,45 @@ std::string CodeName(int c, int m_in) {
   return fmt::format("bound {} ({} side)", (c - 2 * m_in) / 2, side);
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------------
+// The steps of DenseQpSolver::SolveImpl, in order. A step that returns false has given the
+// result its final (non-optimal) status and reason; the solve ends there.
+// ---------------------------------------------------------------------------------------------
+using Workspace = DenseQpSolver::Workspace;
 
-DenseQpSolver::DenseQpSolver(QpOptions options) : options_(options) {}
-DenseQpSolver::~DenseQpSolver() { delete ws_; }
-DenseQpSolver::DenseQpSolver(DenseQpSolver&& o) noexcept
-    : options_(o.options_), result_(std::move(o.result_)), ws_(o.ws_) {
-  o.ws_ = nullptr;
+// Ends the solve with `status` and `why`; returns false for the step to pass on.
+bool Stop(QpStatus status, const std::string& why, QpResult* res) {
+  res->status = status;
+  res->reason = why;
+  return false;
 }
-DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&& o) noexcept {
-  if (this != &o) {
-    delete ws_;
-    options_ = o.options_;
-    result_ = std::move(o.result_);
-    ws_ = o.ws_;
-    o.ws_ = nullptr;
+
+// out = H v in either form (M'(M v) + lambda v in the least-squares form, mx its scratch).
+void HessTimes(const QpProblem& p, const Vec& v, Vec* mx, Vec* out) {
+  if (p.least_squares()) {
+    mx->noalias() = p.M * v;
+    out->noalias() = p.M.transpose() * *mx;
+    *out += p.lambda * v;
+  } else {
+    out->noalias() = p.H * v;
   }
-  return *this;
 }
 
-const QpResult& DenseQpSolver::Solve(const QpProblem& problem) {
-  return SolveImpl(problem, nullptr);
-}
-const QpResult& DenseQpSolver::Solve(const QpProblem& problem, const ActiveSet& guess) {
-  return SolveImpl(problem, &guess);
-}
-const QpResult& DenseQpSolver::SolveWarm(const QpProblem& problem) {
-  if (ws_ == nullptr || ws_->n != problem.n() || ws_->m_eq != problem.m_eq() ||
-      ws_->m_in != problem.m_in() || ws_->bounds != problem.has_bounds() ||
-      ws_->m_factor != static_cast<int>(problem.M.rows()) || result_.status != QpStatus::kOptimal)
-    return SolveImpl(problem, nullptr);
-  return SolveImpl(problem, &result_.active);
-}
-
-const QpResult& DenseQpSolver::SolveImpl(const QpProblem& p, const ActiveSet* guess) {
-  QpResult& res = result_;
-  res.reason.clear();
-  res.iterations = 0;
-  res.objective = 0.0;
+// Input checks: dimensions, finiteness, NaN or impossible sides, symmetry of H, the guess's
+// shape. On failure the status is kBadInput and x = 0.
+bool CheckInput(const QpProblem& p, const ActiveSet* guess, QpResult* res) {
   const int n = p.n();
   const int m_eq = p.m_eq();
   const int m_in = p.m_in();
   const bool bounds = p.has_bounds();
   const int nb = bounds ? n : 0;
-
-  auto bad = [&](const std::string& why) -> const QpResult& {
-    res.status = QpStatus::kBadInput;
-    res.reason = why;
-    res.x.setZero(std::max(n, 0));
-    return res;
+  auto bad = [&](const std::string& why) {
+    res->status = QpStatus::kBadInput;
+    res->reason = why;
+    res->x.setZero(std::max(n, 0));
+    return false;
   };
-  // Input checks.
   const bool ls = p.least_squares();
-  const int mf = static_cast<int>(p.M.rows());
   if (n == 0) return bad("empty problem (H has no rows)");
   if (ls) {
     if (p.H.size() != 0) return bad("least-squares form (M has rows) needs an empty H");
@@ -650,302 +658,360 @@ const QpResult& DenseQpSolver::SolveImpl(const QpProblem& p, const ActiveSet* gu
                            static_cast<int>(guess->bounds.size()) != nb))
     return bad(fmt::format("warm-start active set has {} rows and {} bounds, expected {} and {}",
                            guess->rows.size(), guess->bounds.size(), m_in, nb));
+  return true;
+}
 
-  // Result and workspace sizes (no allocation while the shape repeats).
-  if (ws_ == nullptr) ws_ = new Workspace;
-  Workspace& w = *ws_;
-  if (w.n != n || w.m_eq != m_eq || w.m_in != m_in || w.bounds != bounds || w.m_factor != mf)
-    w.Resize(n, m_eq, m_in, bounds, mf);
-  // out = H v (either form).
-  auto hess_times = [&](const Vec& v, Vec& out) {
-    if (ls) {
-      w.mx.noalias() = p.M * v;
-      out.noalias() = p.M.transpose() * w.mx;
-      out += p.lambda * v;
-    } else {
-      out.noalias() = p.H * v;
-    }
-  };
-  if (guess != nullptr) {
-    std::copy(guess->rows.begin(), guess->rows.end(), w.guess.rows.begin());
-    std::copy(guess->bounds.begin(), guess->bounds.end(), w.guess.bounds.begin());
-    guess = &w.guess;
-  }
-  res.x.setZero(n);
-  res.y_eq.setZero(m_eq);
-  res.y_in.setZero(m_in);
-  res.y_bound.setZero(nb);
-  res.active.rows.assign(m_in, ActiveSide::kInactive);
-  res.active.bounds.assign(nb, ActiveSide::kInactive);
-  res.equality_dependent.assign(m_eq, 0);
-  res.equality_rank = 0;
-
-  auto fail = [&](QpStatus s, const std::string& why) -> const QpResult& {
-    res.status = s;
-    res.reason = why;
-    return res;
-  };
+// Result sizes and zero values (no allocation while the shape repeats); then the sides of
+// every row and bound must be ordered, l <= u and lb <= ub.
+bool ResetResult(const QpProblem& p, QpResult* res) {
+  const int n = p.n();
+  const int m_eq = p.m_eq();
+  const int m_in = p.m_in();
+  const int nb = p.has_bounds() ? n : 0;
+  res->x.setZero(n);
+  res->y_eq.setZero(m_eq);
+  res->y_in.setZero(m_in);
+  res->y_bound.setZero(nb);
+  res->active.rows.assign(m_in, ActiveSide::kInactive);
+  res->active.bounds.assign(nb, ActiveSide::kInactive);
+  res->equality_dependent.assign(m_eq, 0);
+  res->equality_rank = 0;
   for (int i = 0; i < m_in; ++i)
-    if (p.l[i] > p.u[i]) return fail(QpStatus::kInfeasible, fmt::format("row {}: l > u", i));
+    if (p.l[i] > p.u[i]) return Stop(QpStatus::kInfeasible, fmt::format("row {}: l > u", i), res);
   for (int i = 0; i < nb; ++i)
-    if (p.lb[i] > p.ub[i]) return fail(QpStatus::kInfeasible, fmt::format("bound {}: lb > ub", i));
+    if (p.lb[i] > p.ub[i])
+      return Stop(QpStatus::kInfeasible, fmt::format("bound {}: lb > ub", i), res);
+  return true;
+}
 
-  const double feas_tol = options_.feasibility_tolerance;
+// Step 1a: w.qr = A_eq' with unit columns, w.beq = b_eq scaled alike, w.perm = identity. A zero
+// row must have b_eq = 0.
+bool NormalizeEqualities(const QpProblem& p, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  w.qr = p.A_eq.transpose();
+  for (int i = 0; i < p.m_eq(); ++i) {
+    const double nrm = w.qr.col(i).norm();
+    w.eq_inv_norm[i] = nrm > 0.0 ? 1.0 / nrm : 0.0;
+    if (nrm == 0.0 && p.b_eq[i] != 0.0)
+      return Stop(QpStatus::kInfeasible, fmt::format("equality row {} is zero but b_eq != 0", i),
+                  res);
+    w.qr.col(i) *= w.eq_inv_norm[i];
+    w.beq[i] = p.b_eq[i] * w.eq_inv_norm[i];
+    w.perm[i] = i;
+  }
+  return true;
+}
 
-  // 1. Equalities: column-pivoted Householder QR of the normalized A_eq'.
+// Step 1b: column-pivoted Householder QR of w.qr (n x m_eq) in place, Householder factors in
+// w.tau; stops at the first pivot below rank_tolerance times the first one and sets w.rank.
+void FactorEqualities(int n, int m_eq, const QpOptions& opt, Workspace* ws) {
+  Workspace& w = *ws;
+  const int steps = std::min(n, m_eq);
+  double first_pivot = 0.0;
+  for (int j = 0; j < steps; ++j) {
+    int piv = -1;
+    double best = -1.0;
+    // Column norms of the trailing part, downdated after each reflection (LAPACK's
+    // xGEQP3 scheme), recomputed when cancellation has eaten most of the value.
+    for (int c = j; c < m_eq; ++c) {
+      if (j == 0) {
+        w.colnorm[c] = w.qr.col(c).squaredNorm();
+        w.colnorm_ref[c] = w.colnorm[c];
+      } else {
+        const double v = w.qr(j - 1, c);
+        w.colnorm[c] -= v * v;
+        if (w.colnorm[c] <= 1e-6 * w.colnorm_ref[c]) {
+          w.colnorm[c] = w.qr.col(c).tail(n - j).squaredNorm();
+          w.colnorm_ref[c] = w.colnorm[c];
+        }
+      }
+      const double sn = w.colnorm[c];
+      if (sn > best) {
+        best = sn;
+        piv = c;
+      }
+    }
+    const double pivot = std::sqrt(best);
+    if (j == 0) first_pivot = pivot;
+    if (pivot == 0.0 || pivot <= opt.rank_tolerance * first_pivot) break;
+    // Bring the pivot column forward and reflect it onto e_j.
+    if (piv != j) {
+      w.qr.col(j).swap(w.qr.col(piv));
+      std::swap(w.perm[j], w.perm[piv]);
+      std::swap(w.colnorm[j], w.colnorm[piv]);
+      std::swap(w.colnorm_ref[j], w.colnorm_ref[piv]);
+    }
+    double beta = 0.0;
+    auto col = w.qr.col(j).tail(n - j);
+    col.makeHouseholderInPlace(w.tau[j], beta);
+    w.qr(j, j) = beta;
+    if (j + 1 < m_eq) {
+      w.qr.block(j, j + 1, n - j, m_eq - j - 1)
+          .applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
+                                     w.hh_work.data());
+    }
+    w.rank = j + 1;
+  }
+}
+
+// Step 1c (rank r > 0): x_p = Q [R11^-T b_ind; 0], the minimum-norm point on the equality
+// manifold; every dependent row must agree with it.
+bool SolveParticular(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int r = w.rank;
+  auto v = w.tmp_n.head(n);
+  v.setZero();
+  for (int j = 0; j < r; ++j) v[j] = w.beq[w.perm[j]];
+  w.qr.topLeftCorner(r, r).transpose().triangularView<Eigen::Lower>().solveInPlace(v.head(r));
+  for (int j = r - 1; j >= 0; --j)
+    v.tail(n - j).applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
+                                            w.hh_work.data());
+  w.xp = v;
+  // Dependent rows must agree with the independent ones.
+  const double xnorm = w.xp.cwiseAbs().maxCoeff();
+  for (int j = r; j < p.m_eq(); ++j) {
+    const int i = w.perm[j];
+    const double res_i = p.A_eq.row(i).dot(w.xp) * w.eq_inv_norm[i] - w.beq[i];
+    if (std::abs(res_i) > opt.feasibility_tolerance * (1.0 + std::abs(w.beq[i]) + xnorm) * 1e2)
+      return Stop(QpStatus::kInfeasible,
+                  fmt::format("equality row {} depends on the others but is inconsistent "
+                              "(residual {:.3g})",
+                              i, res_i),
+                  res);
+  }
+  return true;
+}
+
+// Step 1d (r > 0, k > 0): Z = Q [0; I_k], the orthonormal null-space basis of A_eq.
+void FormNullSpace(int n, Workspace* ws) {
+  Workspace& w = *ws;
+  const int r = w.rank;
+  const int k = w.k;
+  auto Z = w.Z.leftCols(k);
+  Z.setZero();
+  Z.bottomRows(k).setIdentity();
+  for (int j = r - 1; j >= 0; --j)
+    w.Z.block(j, 0, n - j, k)
+        .applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
+                                   w.hh_work.data());
+}
+
+// Step 1: the equalities. Rank r, reduced dimension k = n - r, the dependent rows, x_p and Z
+// (x_p = 0 and Z = I, not formed, when r = 0).
+bool ReduceEqualities(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int m_eq = p.m_eq();
   w.rank = 0;
   w.xp.setZero();
   if (m_eq > 0) {
-    w.qr = p.A_eq.transpose();
-    for (int i = 0; i < m_eq; ++i) {
-      const double nrm = w.qr.col(i).norm();
-      w.eq_inv_norm[i] = nrm > 0.0 ? 1.0 / nrm : 0.0;
-      if (nrm == 0.0 && p.b_eq[i] != 0.0)
-        return fail(QpStatus::kInfeasible, fmt::format("equality row {} is zero but b_eq != 0", i));
-      w.qr.col(i) *= w.eq_inv_norm[i];
-      w.beq[i] = p.b_eq[i] * w.eq_inv_norm[i];
-      w.perm[i] = i;
-    }
-  }
-  if (m_eq > 0) {
-    const int steps = std::min(n, m_eq);
-    double first_pivot = 0.0;
-    for (int j = 0; j < steps; ++j) {
-      int piv = -1;
-      double best = -1.0;
-      // Column norms of the trailing part, downdated after each reflection (LAPACK's
-      // xGEQP3 scheme), recomputed when cancellation has eaten most of the value.
-      for (int c = j; c < m_eq; ++c) {
-        if (j == 0) {
-          w.colnorm[c] = w.qr.col(c).squaredNorm();
-          w.colnorm_ref[c] = w.colnorm[c];
-        } else {
-          const double v = w.qr(j - 1, c);
-          w.colnorm[c] -= v * v;
-          if (w.colnorm[c] <= 1e-6 * w.colnorm_ref[c]) {
-            w.colnorm[c] = w.qr.col(c).tail(n - j).squaredNorm();
-            w.colnorm_ref[c] = w.colnorm[c];
-          }
-        }
-        const double sn = w.colnorm[c];
-        if (sn > best) {
-          best = sn;
-          piv = c;
-        }
-      }
-      const double pivot = std::sqrt(best);
-      if (j == 0) first_pivot = pivot;
-      if (pivot == 0.0 || pivot <= options_.rank_tolerance * first_pivot) break;
-      if (piv != j) {
-        w.qr.col(j).swap(w.qr.col(piv));
-        std::swap(w.perm[j], w.perm[piv]);
-        std::swap(w.colnorm[j], w.colnorm[piv]);
-        std::swap(w.colnorm_ref[j], w.colnorm_ref[piv]);
-      }
-      double beta = 0.0;
-      auto col = w.qr.col(j).tail(n - j);
-      col.makeHouseholderInPlace(w.tau[j], beta);
-      w.qr(j, j) = beta;
-      if (j + 1 < m_eq) {
-        w.qr.block(j, j + 1, n - j, m_eq - j - 1)
-            .applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
-                                       w.hh_work.data());
-      }
-      w.rank = j + 1;
-    }
+    if (!NormalizeEqualities(p, ws, res)) return false;
+    FactorEqualities(n, m_eq, opt, ws);
   }
   const int r = w.rank;
   const int k = n - r;
   w.k = k;
-  res.equality_rank = r;
-  for (int j = r; j < m_eq; ++j) res.equality_dependent[w.perm[j]] = 1;
+  res->equality_rank = r;
+  for (int j = r; j < m_eq; ++j) res->equality_dependent[w.perm[j]] = 1;
   if (r > 0) {
-    // x_p = Q [R11^-T b_ind; 0] (minimum-norm point on the equality manifold).
-    auto v = w.tmp_n.head(n);
-    v.setZero();
-    for (int j = 0; j < r; ++j) v[j] = w.beq[w.perm[j]];
-    w.qr.topLeftCorner(r, r).transpose().triangularView<Eigen::Lower>().solveInPlace(v.head(r));
-    for (int j = r - 1; j >= 0; --j)
-      v.tail(n - j).applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
-                                              w.hh_work.data());
-    w.xp = v;
-    // Dependent rows must agree with the independent ones.
-    const double xnorm = w.xp.cwiseAbs().maxCoeff();
-    for (int j = r; j < m_eq; ++j) {
-      const int i = w.perm[j];
-      const double res_i = p.A_eq.row(i).dot(w.xp) * w.eq_inv_norm[i] - w.beq[i];
-      if (std::abs(res_i) > feas_tol * (1.0 + std::abs(w.beq[i]) + xnorm) * 1e2)
-        return fail(QpStatus::kInfeasible,
-                    fmt::format("equality row {} depends on the others but is inconsistent "
-                                "(residual {:.3g})",
-                                i, res_i));
-    }
-    // Z = Q [0; I_k].
-    if (k > 0) {
-      auto Z = w.Z.leftCols(k);
-      Z.setZero();
-      Z.bottomRows(k).setIdentity();
-      for (int j = r - 1; j >= 0; --j)
-        w.Z.block(j, 0, n - j, k)
-            .applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
-                                       w.hh_work.data());
-    }
+    if (!SolveParticular(p, opt, ws, res)) return false;
+    if (k > 0) FormNullSpace(n, ws);
   }
+  return true;
+}
 
-  // 2. Reduced problem in y: Hr = Z'(H + reg I)Z, gr = Z'(H x_p + g).
-  if (k > 0) {
-    auto Hr = w.Hr.topLeftCorner(k, k);
-    if (ls) {
-      // (MZ)'(MZ) + lambda I, lower triangle only (Z has orthonormal columns).
-      Hr.setZero();
-      if (r == 0) {
-        Hr.selfadjointView<Eigen::Lower>().rankUpdate(p.M.transpose());
-      } else {
-        w.MZ.leftCols(k).noalias() = p.M * w.Z.leftCols(k);
-        Hr.selfadjointView<Eigen::Lower>().rankUpdate(w.MZ.leftCols(k).transpose());
-      }
-      Hr.diagonal().array() += p.lambda;
-    } else if (r == 0) {
-      Hr = p.H;
-    } else {
-      auto Z = w.Z.leftCols(k);
-      w.HZ.leftCols(k).noalias() = p.H * Z;
-      Hr.noalias() = Z.transpose() * w.HZ.leftCols(k);
-    }
+// Step 2a (k > 0): reduced Hessian Hr = Z'HZ (lower triangle only in the least-squares form,
+// (MZ)'(MZ) + lambda I) and gradient gr = Z'(H x_p + g).
+void FormReducedObjective(const QpProblem& p, Workspace* ws) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int r = w.rank;
+  const int k = w.k;
+  auto Hr = w.Hr.topLeftCorner(k, k);
+  if (p.least_squares()) {
+    // (MZ)'(MZ) + lambda I, lower triangle only (Z has orthonormal columns).
+    Hr.setZero();
     if (r == 0) {
-      w.gr.head(n) = p.g;
+      Hr.selfadjointView<Eigen::Lower>().rankUpdate(p.M.transpose());
     } else {
-      hess_times(w.xp, w.tmp_n);
-      w.tmp_n += p.g;
-      w.gr.head(k).noalias() = w.Z.leftCols(k).transpose() * w.tmp_n;
+      w.MZ.leftCols(k).noalias() = p.M * w.Z.leftCols(k);
+      Hr.selfadjointView<Eigen::Lower>().rankUpdate(w.MZ.leftCols(k).transpose());
     }
-    if (options_.regularization > 0.0) Hr.diagonal().array() += options_.regularization;
-    const double dmax = Hr.diagonal().maxCoeff();
-    Eigen::LLT<Eigen::Ref<Mat>> llt(Hr);
-    if (llt.info() != Eigen::Success || !(dmax > 0.0))
-      return fail(QpStatus::kNotConvex,
-                  r > 0 ? "the Hessian is not positive definite on the null space of A_eq"
-                        : "the Hessian is not positive definite");
-    for (int i = 0; i < k; ++i) {
-      const double piv = Hr(i, i);
-      if (!(piv * piv > options_.singular_tolerance * dmax))
-        return fail(QpStatus::kNotConvex,
-                    fmt::format("the (reduced) Hessian is numerically singular (Cholesky pivot "
-                                "{} is {:.3g}, largest diagonal {:.3g}); add regularization",
-                                i, piv * piv, dmax));
-    }
-    // J = L^-T is formed by the Goldfarb-Idnani core on first use (not at all when the
-    // unconstrained minimum is feasible).
+    Hr.diagonal().array() += p.lambda;
+  } else if (r == 0) {
+    Hr = p.H;
+  } else {
+    auto Z = w.Z.leftCols(k);
+    w.HZ.leftCols(k).noalias() = p.H * Z;
+    Hr.noalias() = Z.transpose() * w.HZ.leftCols(k);
   }
+  if (r == 0) {
+    w.gr.head(n) = p.g;
+  } else {
+    HessTimes(p, w.xp, &w.mx, &w.tmp_n);
+    w.tmp_n += p.g;
+    w.gr.head(k).noalias() = w.Z.leftCols(k).transpose() * w.tmp_n;
+  }
+}
 
-  // 3. Inequalities in y with unit normals; rows constant on the equality manifold are checked
-  //    at x_p and left out.
-  if (m_in > 0) {
-    if (r == 0) {
-      w.Nt.topLeftCorner(n, m_in) = p.C.transpose();
-      w.cxp.setZero();
-    } else {
-      if (k > 0)
-        w.Nt.topLeftCorner(k, m_in).noalias() = w.Z.leftCols(k).transpose() * p.C.transpose();
-      w.cxp.noalias() = p.C * w.xp;
-    }
-    for (int i = 0; i < m_in; ++i) {
-      const double full = p.C.row(i).norm();
-      const double red = k > 0 ? w.Nt.col(i).head(k).norm() : 0.0;
-      w.row_side[i] = 0;
-      if (red <= options_.rank_tolerance * full || red == 0.0) {
-        w.in_fixed[i] = 1;
-        const double sc = full > 0.0 ? 1.0 / full : 1.0;
-        const double lo = (p.l[i] - w.cxp[i]) * sc, hi = (p.u[i] - w.cxp[i]) * sc;
-        if (lo > feas_tol * (1.0 + std::abs(p.l[i] * sc)) * 1e2 ||
-            hi < -feas_tol * (1.0 + std::abs(p.u[i] * sc)) * 1e2)
-          return fail(QpStatus::kInfeasible,
-                      fmt::format("row {} of C is fixed by the equalities and violates l <= Cx <= "
-                                  "u (Cx = {:.6g}, l = {:.6g}, u = {:.6g})",
-                                  i, w.cxp[i], p.l[i], p.u[i]));
-        continue;
-      }
-      w.in_fixed[i] = 0;
-      w.in_inv_norm[i] = 1.0 / red;
-      w.Nt.col(i).head(k) *= w.in_inv_norm[i];
-      w.in_lo[i] = (p.l[i] - w.cxp[i]) * w.in_inv_norm[i];
-      w.in_hi[i] = (p.u[i] - w.cxp[i]) * w.in_inv_norm[i];
-    }
+// Step 2b (k > 0): Cholesky factor L of Hr + regularization I in place (lower triangle), with
+// every pivot^2 above singular_tolerance times the largest diagonal entry. J = L^-T is formed
+// by the Goldfarb-Idnani core on first use (not at all when the unconstrained minimum is
+// feasible).
+bool FactorReducedHessian(const QpOptions& opt, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int k = w.k;
+  auto Hr = w.Hr.topLeftCorner(k, k);
+  if (opt.regularization > 0.0) Hr.diagonal().array() += opt.regularization;
+  const double dmax = Hr.diagonal().maxCoeff();
+  Eigen::LLT<Eigen::Ref<Mat>> llt(Hr);
+  if (llt.info() != Eigen::Success || !(dmax > 0.0))
+    return Stop(QpStatus::kNotConvex,
+                w.rank > 0 ? "the Hessian is not positive definite on the null space of A_eq"
+                           : "the Hessian is not positive definite",
+                res);
+  for (int i = 0; i < k; ++i) {
+    const double piv = Hr(i, i);
+    if (!(piv * piv > opt.singular_tolerance * dmax))
+      return Stop(QpStatus::kNotConvex,
+                  fmt::format("the (reduced) Hessian is numerically singular (Cholesky pivot "
+                              "{} is {:.3g}, largest diagonal {:.3g}); add regularization",
+                              i, piv * piv, dmax),
+                  res);
   }
-  if (nb > 0) {
-    if (r > 0 && k > 0) w.Bt.topLeftCorner(k, n) = w.Z.leftCols(k).transpose();
-    for (int i = 0; i < n; ++i) {
-      w.bd_side[i] = 0;
-      const double red = r == 0 ? 1.0 : (k > 0 ? w.Bt.col(i).head(k).norm() : 0.0);
-      if (red <= options_.rank_tolerance) {
-        w.bd_fixed[i] = 1;
-        if (p.lb[i] - w.xp[i] > feas_tol * (1.0 + std::abs(p.lb[i])) * 1e2 ||
-            p.ub[i] - w.xp[i] < -feas_tol * (1.0 + std::abs(p.ub[i])) * 1e2)
-          return fail(QpStatus::kInfeasible,
-                      fmt::format("variable {} is fixed by the equalities at {:.6g}, outside "
-                                  "[{:.6g}, {:.6g}]",
-                                  i, w.xp[i], p.lb[i], p.ub[i]));
-        continue;
-      }
-      w.bd_fixed[i] = 0;
-      w.bd_inv_norm[i] = 1.0 / red;
-      if (r > 0) w.Bt.col(i).head(k) *= w.bd_inv_norm[i];
-      w.bd_lo[i] = (p.lb[i] - w.xp[i]) * w.bd_inv_norm[i];
-      w.bd_hi[i] = (p.ub[i] - w.xp[i]) * w.bd_inv_norm[i];
-    }
-  }
+  return true;
+}
 
-  // 4. Goldfarb-Idnani on y.
+// Step 3a: the rows of C in y with unit normals (w.Nt) and sides w.in_lo, w.in_hi; rows
+// constant on the equality manifold are checked at x_p and marked fixed.
+bool ReduceRows(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int m_in = p.m_in();
+  const int r = w.rank;
+  const int k = w.k;
+  const double feas_tol = opt.feasibility_tolerance;
+  if (r == 0) {
+    w.Nt.topLeftCorner(n, m_in) = p.C.transpose();
+    w.cxp.setZero();
+  } else {
+    if (k > 0)
+      w.Nt.topLeftCorner(k, m_in).noalias() = w.Z.leftCols(k).transpose() * p.C.transpose();
+    w.cxp.noalias() = p.C * w.xp;
+  }
+  for (int i = 0; i < m_in; ++i) {
+    const double full = p.C.row(i).norm();
+    const double red = k > 0 ? w.Nt.col(i).head(k).norm() : 0.0;
+    w.row_side[i] = 0;
+    if (red <= opt.rank_tolerance * full || red == 0.0) {
+      w.in_fixed[i] = 1;
+      const double sc = full > 0.0 ? 1.0 / full : 1.0;
+      const double lo = (p.l[i] - w.cxp[i]) * sc, hi = (p.u[i] - w.cxp[i]) * sc;
+      if (lo > feas_tol * (1.0 + std::abs(p.l[i] * sc)) * 1e2 ||
+          hi < -feas_tol * (1.0 + std::abs(p.u[i] * sc)) * 1e2)
+        return Stop(QpStatus::kInfeasible,
+                    fmt::format("row {} of C is fixed by the equalities and violates l <= Cx <= "
+                                "u (Cx = {:.6g}, l = {:.6g}, u = {:.6g})",
+                                i, w.cxp[i], p.l[i], p.u[i]),
+                    res);
+      continue;
+    }
+    w.in_fixed[i] = 0;
+    w.in_inv_norm[i] = 1.0 / red;
+    w.Nt.col(i).head(k) *= w.in_inv_norm[i];
+    w.in_lo[i] = (p.l[i] - w.cxp[i]) * w.in_inv_norm[i];
+    w.in_hi[i] = (p.u[i] - w.cxp[i]) * w.in_inv_norm[i];
+  }
+  return true;
+}
+
+// Step 3b: the bounds in y, normals the rows of Z (w.Bt, unit length; e_i when r = 0) and
+// sides w.bd_lo, w.bd_hi; variables fixed by the equalities are checked at x_p.
+bool ReduceBounds(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int r = w.rank;
+  const int k = w.k;
+  const double feas_tol = opt.feasibility_tolerance;
+  if (r > 0 && k > 0) w.Bt.topLeftCorner(k, n) = w.Z.leftCols(k).transpose();
+  for (int i = 0; i < n; ++i) {
+    w.bd_side[i] = 0;
+    const double red = r == 0 ? 1.0 : (k > 0 ? w.Bt.col(i).head(k).norm() : 0.0);
+    if (red <= opt.rank_tolerance) {
+      w.bd_fixed[i] = 1;
+      if (p.lb[i] - w.xp[i] > feas_tol * (1.0 + std::abs(p.lb[i])) * 1e2 ||
+          p.ub[i] - w.xp[i] < -feas_tol * (1.0 + std::abs(p.ub[i])) * 1e2)
+        return Stop(QpStatus::kInfeasible,
+                    fmt::format("variable {} is fixed by the equalities at {:.6g}, outside "
+                                "[{:.6g}, {:.6g}]",
+                                i, w.xp[i], p.lb[i], p.ub[i]),
+                    res);
+      continue;
+    }
+    w.bd_fixed[i] = 0;
+    w.bd_inv_norm[i] = 1.0 / red;
+    if (r > 0) w.Bt.col(i).head(k) *= w.bd_inv_norm[i];
+    w.bd_lo[i] = (p.lb[i] - w.xp[i]) * w.bd_inv_norm[i];
+    w.bd_hi[i] = (p.ub[i] - w.xp[i]) * w.bd_inv_norm[i];
+  }
+  return true;
+}
+
+// Step 4: Goldfarb-Idnani on y from the unconstrained minimum or the warm-start guess; adds
+// its active-set changes to res->iterations and, unless optimal, sets the reason. With k = 0
+// the equalities fix x and nothing is active.
+QpStatus RunActiveSet(const QpProblem& p, const ActiveSet* guess, const QpOptions& opt,
+                      Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int m_in = p.m_in();
+  const int nb = p.has_bounds() ? n : 0;
   const int max_it =
-      options_.max_iterations > 0 ? options_.max_iterations : 10 * (n + 2 * m_in + 2 * nb) + 50;
+      opt.max_iterations > 0 ? opt.max_iterations : 10 * (n + 2 * m_in + 2 * nb) + 50;
   w.q = 0;
   QpStatus status = QpStatus::kOptimal;
-  if (k > 0) {
-    GoldfarbIdnani gi(&w, options_);
+  if (w.k > 0) {
+    GoldfarbIdnani gi(ws, opt);
     if (guess != nullptr) {
-      // Warm start: hold the guessed constraints with equality where possible.
-      auto try_add = [&](int c) {
-        if (w.q >= k || gi.Fixed(c) || std::isinf(gi.Rhs(c)) || gi.Side(c) != 0) return;
-        gi.ComputeD(c);
-        if (gi.IndependentPart() <= options_.rank_tolerance) return;
-        gi.Add(c);
-      };
-      for (int i = 0; i < m_in; ++i) {
-        if (guess->rows[i] == ActiveSide::kLower) try_add(2 * i);
-        if (guess->rows[i] == ActiveSide::kUpper) try_add(2 * i + 1);
-      }
-      for (int i = 0; i < nb; ++i) {
-        if (guess->bounds[i] == ActiveSide::kLower) try_add(2 * m_in + 2 * i);
-        if (guess->bounds[i] == ActiveSide::kUpper) try_add(2 * m_in + 2 * i + 1);
-      }
-      res.iterations += gi.RestoreDualFeasibility();
+      res->iterations += gi.WarmStart(*guess);
     } else {
       gi.ClosedForm();
     }
     int blocking = -1;
-    const auto outcome = gi.Run(max_it, &res.iterations, &blocking);
+    const auto outcome = gi.Run(max_it, &res->iterations, &blocking);
     gi.ClearTolerated();
     if (outcome == GoldfarbIdnani::Outcome::kInfeasible) {
       status = QpStatus::kInfeasible;
-      res.reason = fmt::format("{} cannot be satisfied together with the active constraints",
-                               CodeName(blocking, m_in));
+      res->reason = fmt::format("{} cannot be satisfied together with the active constraints",
+                                CodeName(blocking, m_in));
     } else if (outcome == GoldfarbIdnani::Outcome::kMaxIterations) {
       status = QpStatus::kMaxIterations;
-      res.reason = fmt::format("stopped after {} active-set changes", res.iterations);
+      res->reason = fmt::format("stopped after {} active-set changes", res->iterations);
     }
   } else {
     // The equalities fix x: only check the inequalities at x_p.
     for (int i = 0; i < m_in; ++i) w.row_side[i] = 0;
     for (int i = 0; i < nb; ++i) w.bd_side[i] = 0;
   }
+  return status;
+}
 
-  // 5. Back to x, multipliers, active set.
+// Step 5a: x = x_p + Z y, the multipliers of the active rows and bounds (back in the units of
+// C and x) and the active set. A non-finite x is a numerical breakdown (kNotConvex, x = 0);
+// when the equalities fix x (k = 0), every row of C must hold there.
+bool RecoverSolution(const QpProblem& p, QpStatus status, const QpOptions& opt, Workspace* ws,
+                     QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int m_in = p.m_in();
+  const int k = w.k;
   if (k > 0) {
-    if (r == 0) {
-      res.x = w.y.head(n);
+    if (w.rank == 0) {
+      res->x = w.y.head(n);
     } else {
-      res.x = w.xp;
-      res.x.noalias() += w.Z.leftCols(k) * w.y.head(k);
+      res->x = w.xp;
+      res->x.noalias() += w.Z.leftCols(k) * w.y.head(k);
     }
     for (int j = 0; j < w.q; ++j) {
       const int c = w.act[j];
@@ -953,45 +1019,130 @@ const QpResult& DenseQpSolver::SolveImpl(const QpProblem& p, const ActiveSet* gu
       const ActiveSide side = (c & 1) ? ActiveSide::kUpper : ActiveSide::kLower;
       if (c < 2 * m_in) {
         const int i = c / 2;
-        res.y_in[i] = sign * w.u[j] * w.in_inv_norm[i];
-        res.active.rows[i] = side;
+        res->y_in[i] = sign * w.u[j] * w.in_inv_norm[i];
+        res->active.rows[i] = side;
       } else {
         const int i = (c - 2 * m_in) / 2;
-        res.y_bound[i] = sign * w.u[j] * w.bd_inv_norm[i];
-        res.active.bounds[i] = side;
+        res->y_bound[i] = sign * w.u[j] * w.bd_inv_norm[i];
+        res->active.bounds[i] = side;
       }
     }
   } else {
-    res.x = w.xp;
+    res->x = w.xp;
   }
-  if (!res.x.allFinite()) {
-    res.x.setZero();
-    return fail(QpStatus::kNotConvex,
-                "numerical breakdown (non-finite iterate): the Hessian is too ill-conditioned");
+  if (!res->x.allFinite()) {
+    res->x.setZero();
+    return Stop(QpStatus::kNotConvex,
+                "numerical breakdown (non-finite iterate): the Hessian is too ill-conditioned",
+                res);
   }
   if (k == 0 && status == QpStatus::kOptimal) {
+    const double feas_tol = opt.feasibility_tolerance;
     for (int i = 0; i < m_in; ++i) {
-      const double ci = p.C.row(i).dot(res.x);
+      const double ci = p.C.row(i).dot(res->x);
       const double sc = 1.0 + std::abs(ci);
       if (ci < p.l[i] - 1e2 * feas_tol * sc || ci > p.u[i] + 1e2 * feas_tol * sc)
-        return fail(QpStatus::kInfeasible,
-                    fmt::format("the equalities fix x and row {} of C is violated", i));
+        return Stop(QpStatus::kInfeasible,
+                    fmt::format("the equalities fix x and row {} of C is violated", i), res);
     }
   }
-  // Equality multipliers: A_eq' y_eq = H x + g - C'y_in - y_bound, solved with the QR.
-  if (r > 0 && options_.equality_multipliers) {
-    Vec& v = w.tmp_n2;
-    hess_times(res.x, v);
-    v += p.g;
-    if (m_in > 0) v.noalias() -= p.C.transpose() * res.y_in;
-    if (nb > 0) v -= res.y_bound;
-    for (int j = 0; j < r; ++j)
-      v.tail(n - j).applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
-                                              w.hh_work.data());
-    w.qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(v.head(r));
-    for (int j = 0; j < r; ++j) res.y_eq[w.perm[j]] = v[j] * w.eq_inv_norm[w.perm[j]];
+  return true;
+}
+
+// Step 5b (r > 0): equality multipliers from A_eq' y_eq = H x + g - C'y_in - y_bound, solved
+// with the QR of step 1 (dependent rows keep y_eq = 0).
+void ComputeEqualityMultipliers(const QpProblem& p, Workspace* ws, QpResult* res) {
+  Workspace& w = *ws;
+  const int n = p.n();
+  const int r = w.rank;
+  Vec& v = w.tmp_n2;
+  HessTimes(p, res->x, &w.mx, &v);
+  v += p.g;
+  if (p.m_in() > 0) v.noalias() -= p.C.transpose() * res->y_in;
+  if (p.has_bounds()) v -= res->y_bound;
+  for (int j = 0; j < r; ++j)
+    v.tail(n - j).applyHouseholderOnTheLeft(w.qr.col(j).segment(j + 1, n - j - 1), w.tau[j],
+                                            w.hh_work.data());
+  w.qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(v.head(r));
+  for (int j = 0; j < r; ++j) res->y_eq[w.perm[j]] = v[j] * w.eq_inv_norm[w.perm[j]];
+}
+
+}  // namespace
+
+DenseQpSolver::DenseQpSolver(QpOptions options) : options_(options) {}
+DenseQpSolver::~DenseQpSolver() { delete ws_; }
+DenseQpSolver::DenseQpSolver(DenseQpSolver&& o) noexcept
+    : options_(o.options_), result_(std::move(o.result_)), ws_(o.ws_) {
+  o.ws_ = nullptr;
+}
+DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&& o) noexcept {
+  if (this != &o) {
+    delete ws_;
+    options_ = o.options_;
+    result_ = std::move(o.result_);
+    ws_ = o.ws_;
+    o.ws_ = nullptr;
   }
-  hess_times(res.x, w.tmp_n);
+  return *this;
+}
+
+const QpResult& DenseQpSolver::Solve(const QpProblem& problem) {
+  return SolveImpl(problem, nullptr);
+}
+const QpResult& DenseQpSolver::Solve(const QpProblem& problem, const ActiveSet& guess) {
+  return SolveImpl(problem, &guess);
+}
+const QpResult& DenseQpSolver::SolveWarm(const QpProblem& problem) {
+  if (ws_ == nullptr || ws_->n != problem.n() || ws_->m_eq != problem.m_eq() ||
+      ws_->m_in != problem.m_in() || ws_->bounds != problem.has_bounds() ||
+      ws_->m_factor != static_cast<int>(problem.M.rows()) || result_.status != QpStatus::kOptimal)
+    return SolveImpl(problem, nullptr);
+  return SolveImpl(problem, &result_.active);
+}
+
+// The steps of the method (dense_qp.h) in order; each step that fails fills the result and
+// ends the solve.
+const QpResult& DenseQpSolver::SolveImpl(const QpProblem& p, const ActiveSet* guess) {
+  QpResult& res = result_;
+  res.reason.clear();
+  res.iterations = 0;
+  res.objective = 0.0;
+  if (!CheckInput(p, guess, &res)) return res;
+
+  // Workspace sizes (no allocation while the shape repeats); the guess is copied, it may alias
+  // the result.
+  const int n = p.n();
+  const int m_eq = p.m_eq();
+  const int m_in = p.m_in();
+  const bool bounds = p.has_bounds();
+  const int mf = static_cast<int>(p.M.rows());
+  if (ws_ == nullptr) ws_ = new Workspace;
+  Workspace& w = *ws_;
+  if (w.n != n || w.m_eq != m_eq || w.m_in != m_in || w.bounds != bounds || w.m_factor != mf)
+    w.Resize(n, m_eq, m_in, bounds, mf);
+  if (guess != nullptr) {
+    std::copy(guess->rows.begin(), guess->rows.end(), w.guess.rows.begin());
+    std::copy(guess->bounds.begin(), guess->bounds.end(), w.guess.bounds.begin());
+    guess = &w.guess;
+  }
+  if (!ResetResult(p, &res)) return res;
+
+  // 1. Equalities; 2. the reduced objective in y; 3. inequalities in y with unit normals.
+  if (!ReduceEqualities(p, options_, &w, &res)) return res;
+  if (w.k > 0) {
+    FormReducedObjective(p, &w);
+    if (!FactorReducedHessian(options_, &w, &res)) return res;
+  }
+  if (m_in > 0 && !ReduceRows(p, options_, &w, &res)) return res;
+  if (bounds && !ReduceBounds(p, options_, &w, &res)) return res;
+
+  // 4. Goldfarb-Idnani on y.
+  const QpStatus status = RunActiveSet(p, guess, options_, &w, &res);
+
+  // 5. Back to x, multipliers, active set, objective.
+  if (!RecoverSolution(p, status, options_, &w, &res)) return res;
+  if (w.rank > 0 && options_.equality_multipliers) ComputeEqualityMultipliers(p, &w, &res);
+  HessTimes(p, res.x, &w.mx, &w.tmp_n);
   res.objective = 0.5 * res.x.dot(w.tmp_n) + p.g.dot(res.x);
   res.status = status;
   return res;
