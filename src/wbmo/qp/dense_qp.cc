@@ -883,6 +883,21 @@ bool FactorReducedHessian(const QpOptions& opt, Workspace* ws, QpResult* res) {
   return true;
 }
 
+// A constraint fixed by the equalities holds at x_p (to 1e2 times the feasibility tolerance):
+// lo = l - n'x_p <= 0 <= hi = u - n'x_p, all in the constraint's normalized units.
+bool FixedConstraintHolds(double lo, double hi, double l, double u, double feas_tol) {
+  return !(lo > feas_tol * (1.0 + std::abs(l)) * 1e2 || hi < -feas_tol * (1.0 + std::abs(u)) * 1e2);
+}
+
+// The sides of l <= n'x <= u for a constraint whose reduced normal has length `red`, at
+// offset = n'x_p: lo <= n_unit'y <= hi with lo = (l - offset) / red, hi = (u - offset) / red.
+void SetReducedSides(double l, double u, double offset, double red, double* inv_norm, double* lo,
+                     double* hi) {
+  *inv_norm = 1.0 / red;
+  *lo = (l - offset) * *inv_norm;
+  *hi = (u - offset) * *inv_norm;
+}
+
 // Step 3a: the rows of C in y with unit normals (w.Nt) and sides w.in_lo, w.in_hi; rows
 // constant on the equality manifold are checked at x_p and marked fixed.
 bool ReduceRows(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResult* res) {
@@ -908,8 +923,7 @@ bool ReduceRows(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResul
       w.in_fixed[i] = 1;
       const double sc = full > 0.0 ? 1.0 / full : 1.0;
       const double lo = (p.l[i] - w.cxp[i]) * sc, hi = (p.u[i] - w.cxp[i]) * sc;
-      if (lo > feas_tol * (1.0 + std::abs(p.l[i] * sc)) * 1e2 ||
-          hi < -feas_tol * (1.0 + std::abs(p.u[i] * sc)) * 1e2)
+      if (!FixedConstraintHolds(lo, hi, p.l[i] * sc, p.u[i] * sc, feas_tol))
         return Stop(QpStatus::kInfeasible,
                     fmt::format("row {} of C is fixed by the equalities and violates l <= Cx <= "
                                 "u (Cx = {:.6g}, l = {:.6g}, u = {:.6g})",
@@ -918,10 +932,8 @@ bool ReduceRows(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpResul
       continue;
     }
     w.in_fixed[i] = 0;
-    w.in_inv_norm[i] = 1.0 / red;
+    SetReducedSides(p.l[i], p.u[i], w.cxp[i], red, &w.in_inv_norm[i], &w.in_lo[i], &w.in_hi[i]);
     w.Nt.col(i).head(k) *= w.in_inv_norm[i];
-    w.in_lo[i] = (p.l[i] - w.cxp[i]) * w.in_inv_norm[i];
-    w.in_hi[i] = (p.u[i] - w.cxp[i]) * w.in_inv_norm[i];
   }
   return true;
 }
@@ -940,8 +952,7 @@ bool ReduceBounds(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpRes
     const double red = r == 0 ? 1.0 : (k > 0 ? w.Bt.col(i).head(k).norm() : 0.0);
     if (red <= opt.rank_tolerance) {
       w.bd_fixed[i] = 1;
-      if (p.lb[i] - w.xp[i] > feas_tol * (1.0 + std::abs(p.lb[i])) * 1e2 ||
-          p.ub[i] - w.xp[i] < -feas_tol * (1.0 + std::abs(p.ub[i])) * 1e2)
+      if (!FixedConstraintHolds(p.lb[i] - w.xp[i], p.ub[i] - w.xp[i], p.lb[i], p.ub[i], feas_tol))
         return Stop(QpStatus::kInfeasible,
                     fmt::format("variable {} is fixed by the equalities at {:.6g}, outside "
                                 "[{:.6g}, {:.6g}]",
@@ -950,10 +961,8 @@ bool ReduceBounds(const QpProblem& p, const QpOptions& opt, Workspace* ws, QpRes
       continue;
     }
     w.bd_fixed[i] = 0;
-    w.bd_inv_norm[i] = 1.0 / red;
+    SetReducedSides(p.lb[i], p.ub[i], w.xp[i], red, &w.bd_inv_norm[i], &w.bd_lo[i], &w.bd_hi[i]);
     if (r > 0) w.Bt.col(i).head(k) *= w.bd_inv_norm[i];
-    w.bd_lo[i] = (p.lb[i] - w.xp[i]) * w.bd_inv_norm[i];
-    w.bd_hi[i] = (p.ub[i] - w.xp[i]) * w.bd_inv_norm[i];
   }
   return true;
 }
