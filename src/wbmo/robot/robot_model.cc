@@ -77,15 +77,20 @@ Vec3 PointPosition(const mjData* d, const Point& p) {
   return Vec3(x[0], x[1], x[2]);
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------------
+// The steps of RobotModel::Load, in order. Each throws wbmo::Error naming the file, line and
+// key of the first problem it finds.
+// ---------------------------------------------------------------------------------------------
 
-RobotModel::RobotModel(RobotModel&&) noexcept = default;
-RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
-RobotModel::~RobotModel() = default;
+// The files of a robot as the error messages name them.
+struct SourceFiles {
+  std::string yaml;        // robot.yaml
+  std::string model;       // the MJCF or URDF file
+  std::string model_name;  // its file name, in "not ... of <model_name>" messages
+};
 
-RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
-  InstallMujocoHandlers();
-  RobotModel r;
+// Step 1: the robot.yaml of a folder, or the file itself; it must exist.
+fs::path FindRobotYaml(const fs::path& robot_yaml_or_folder) {
   fs::path yaml_file = robot_yaml_or_folder;
   std::error_code ec;
   if (fs::is_directory(yaml_file, ec)) yaml_file /= "robot.yaml";
@@ -93,40 +98,39 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
     Fail({yaml_file.string(), 0, ""},
          "no such robot description (expected a robot folder or its "
          "robot.yaml)");
-  r.yaml_file_ = yaml_file;
-  const YamlMap y = YamlMap::LoadFile(yaml_file);
-  const std::string file = yaml_file.string();
+  return yaml_file;
+}
 
-  r.name_ = y.Get<std::string>("name", yaml_file.parent_path().filename().string());
-  r.model_file_ = y.GetPath("model");
-  if (!fs::is_regular_file(r.model_file_, ec))
-    y.Fail("model", fmt::format("model file '{}' does not exist", r.model_file_.string()));
-
-  // Per-joint limits from robot.yaml (needed before loading a URDF).
+// Step 2: per-joint limits from robot.yaml (needed before loading a URDF).
+std::map<std::string, LimitSpec> ReadLimits(const YamlMap& y) {
   std::map<std::string, LimitSpec> limits;
-  {
-    const YamlMap lm = y.Map("limits");
-    for (const std::string& jname : lm.Keys()) {
-      const YamlMap e = lm.Map(jname);
-      LimitSpec spec;
-      spec.line = lm.Where(jname).line;
-      if (e.Has("torque")) spec.torque = e.GetInRange("torque", 1e-6, 1e6);
-      spec.velocity = e.GetInRange("velocity", 1e-6, 1e6);
-      if (e.Has("kp")) spec.kp = e.GetInRange("kp", 1e-6, 1e9);
-      if (e.Has("kv")) spec.kv = e.GetInRange("kv", 0.0, 1e9);
-      e.Finish();
-      limits[jname] = spec;
-    }
+  const YamlMap lm = y.Map("limits");
+  for (const std::string& jname : lm.Keys()) {
+    const YamlMap e = lm.Map(jname);
+    LimitSpec spec;
+    spec.line = lm.Where(jname).line;
+    if (e.Has("torque")) spec.torque = e.GetInRange("torque", 1e-6, 1e6);
+    spec.velocity = e.GetInRange("velocity", 1e-6, 1e6);
+    if (e.Has("kp")) spec.kp = e.GetInRange("kp", 1e-6, 1e9);
+    if (e.Has("kv")) spec.kv = e.GetInRange("kv", 0.0, 1e9);
+    e.Finish();
+    limits[jname] = spec;
   }
+  return limits;
+}
 
-  // The MuJoCo model: MJCF directly; URDF converted (free joint + PD servos added).
-  std::string ext = r.model_file_.extension().string();
+// Step 3: the MuJoCo model: MJCF directly; URDF converted (free joint + PD servos from the
+// limits, robot.yaml's frame names become sites on the bodies of the same name). The caller
+// owns the model.
+mjModel* LoadMujocoModel(const YamlMap& y, const fs::path& model_file,
+                         const std::map<std::string, LimitSpec>& limits, const SourceFiles& files) {
+  std::string ext = model_file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool urdf = ext == ".urdf";
   for (const auto& [jname, spec] : limits) {
     if (!urdf && (spec.kp >= 0 || spec.kv >= 0))
-      Fail({file, spec.line, "limits." + jname},
+      Fail({files.yaml, spec.line, "limits." + jname},
            "kp/kv are only for URDF models; an MJCF model has its servo gains in its actuators");
   }
   mjModel* raw = nullptr;
@@ -134,7 +138,7 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
     std::map<std::string, UrdfServo> servos;
     for (const auto& [jname, spec] : limits) {
       if (spec.torque < 0)
-        Fail({file, spec.line, "limits." + jname},
+        Fail({files.yaml, spec.line, "limits." + jname},
              "a URDF robot needs a torque limit for every joint (it becomes the servo's force "
              "limit)");
       const double kp = spec.kp >= 0 ? spec.kp : kDefaultUrdfKpPerTorque * spec.torque;
@@ -149,18 +153,19 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
       if (n.IsScalar()) site_bodies.insert(n.as<std::string>());
     }
     const std::lock_guard<std::mutex> lock(MjLoadMutex());
-    raw = LoadUrdfAsMjcf(r.model_file_, servos, site_bodies);
+    raw = LoadUrdfAsMjcf(model_file, servos, site_bodies);
   } else {
     char err[1024] = "";
     const std::lock_guard<std::mutex> lock(MjLoadMutex());
-    raw = mj_loadXML(r.model_file_.string().c_str(), nullptr, err, sizeof(err));
-    if (!raw) Fail({r.model_file_.string(), 0, ""}, "MuJoCo cannot load the model: {}", err);
+    raw = mj_loadXML(model_file.string().c_str(), nullptr, err, sizeof(err));
+    if (!raw) Fail({files.model, 0, ""}, "MuJoCo cannot load the model: {}", err);
   }
-  r.model_.reset(raw);
-  mjModel* m = r.model_.get();
-  const std::string mfile = r.model_file_.string();
+  return raw;
+}
 
-  // Physical plausibility: MuJoCo accepts these, then resets the state at every step.
+// Step 4: physical plausibility (timestep, gravity, masses, inertias, geom sizes): MuJoCo
+// accepts implausible values, then resets the state at every step.
+void CheckPhysics(const mjModel* m, const std::string& mfile) {
   if (!std::isfinite(m->opt.timestep) || !(m->opt.timestep > 0.0) || m->opt.timestep > 1.0)
     Fail({mfile, 0, "option.timestep"}, "expected a timestep in (0, 1] s, got {}", m->opt.timestep);
   for (int i = 0; i < 3; ++i) {
@@ -187,15 +192,24 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
         Fail({mfile, 0, fmt::format("geom #{}", g)}, "expected finite sizes within 1000 m");
     }
   }
+}
 
-  // Floating base: the first joint must be a free joint.
+// Step 5: the floating base: the first joint must be a free joint on a child of the world
+// body. Returns that body (the root of the robot).
+int FindRootBody(const mjModel* m, const std::string& mfile) {
   if (m->njnt == 0 || m->jnt_type[0] != mjJNT_FREE)
     Fail({mfile, 0, ""}, "the first joint must be a free joint (floating base)");
   const int root_body = m->jnt_bodyid[0];
   if (m->body_parentid[root_body] != 0)
     Fail({mfile, 0, ""}, "the free joint must be on a child of the world body");
+  return root_body;
+}
 
-  // Actuated joints: every other joint is a hinge with exactly one PD servo.
+// Step 6: the actuated joints: every joint but the base is a named, limited hinge with exactly
+// one PD position servo, and every actuator drives one of them. Limits and groups are left for
+// steps 7 and 9.
+std::vector<Joint> ReadJoints(const mjModel* m, const std::string& mfile) {
+  std::vector<Joint> joints;
   for (int j = 1; j < m->njnt; ++j) {
     const char* jn = mj_id2name(m, mjOBJ_JOINT, j);
     const std::string jname = jn ? jn : fmt::format("joint #{}", j);
@@ -229,11 +243,10 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
     jt.upper = m->jnt_range[2 * j + 1];
     jt.kp = g[0];
     jt.kv = -b[2];
-    r.joint_index_[jname] = static_cast<int>(r.joints_.size());
-    r.joints_.push_back(jt);
+    joints.push_back(jt);
   }
   for (int a = 0; a < m->nu; ++a) {
-    const bool used = std::any_of(r.joints_.begin(), r.joints_.end(),
+    const bool used = std::any_of(joints.begin(), joints.end(),
                                   [a](const Joint& jt) { return jt.actuator_id == a; });
     if (!used) {
       const char* an = mj_id2name(m, mjOBJ_ACTUATOR, a);
@@ -241,15 +254,21 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
            "actuator does not drive a hinge joint directly");
     }
   }
+  return joints;
+}
 
-  // Limits: every actuated joint needs a velocity limit; torque from the MJCF force range,
-  // which robot.yaml must agree with (or supplies when the actuator has none).
+// Step 7: the limits of every actuated joint: a velocity limit from robot.yaml; the torque
+// limit from the MJCF force range, which robot.yaml must agree with, or from robot.yaml, which
+// then becomes the actuator's force range in `m`.
+void ApplyLimits(const YamlMap& y, const std::map<std::string, LimitSpec>& limits,
+                 const std::map<std::string, int>& joint_index, const SourceFiles& files,
+                 mjModel* m, std::vector<Joint>* joints) {
   for (const auto& [jname, spec] : limits) {
-    if (!r.joint_index_.count(jname))
-      Fail({file, spec.line, "limits." + jname},
-           "unknown joint (not an actuated hinge joint of {})", r.model_file_.filename().string());
+    if (!joint_index.count(jname))
+      Fail({files.yaml, spec.line, "limits." + jname},
+           "unknown joint (not an actuated hinge joint of {})", files.model_name);
   }
-  for (Joint& jt : r.joints_) {
+  for (Joint& jt : *joints) {
     auto it = limits.find(jt.name);
     if (it == limits.end())
       y.Fail("limits",
@@ -260,15 +279,16 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
     double* fr = m->actuator_forcerange + 2 * a;
     if (m->actuator_forcelimited[a]) {
       if (std::abs(fr[0] + fr[1]) > 1e-9 || fr[1] <= 0)
-        Fail({mfile, 0, jt.name}, "actuator force range must be symmetric, [-tau_max, tau_max]");
+        Fail({files.model, 0, jt.name},
+             "actuator force range must be symmetric, [-tau_max, tau_max]");
       if (spec.torque >= 0 && std::abs(spec.torque - fr[1]) > 1e-9)
-        Fail({file, spec.line, "limits." + jt.name + ".torque"},
+        Fail({files.yaml, spec.line, "limits." + jt.name + ".torque"},
              "torque limit {} differs from the model's actuator force range {}", spec.torque,
              fr[1]);
       jt.torque_limit = fr[1];
     } else {
       if (spec.torque < 0)
-        Fail({file, spec.line, "limits." + jt.name},
+        Fail({files.yaml, spec.line, "limits." + jt.name},
              "no torque limit: the actuator has no forcerange and robot.yaml gives no torque");
       m->actuator_forcelimited[a] = 1;
       fr[0] = -spec.torque;
@@ -276,112 +296,126 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
       jt.torque_limit = spec.torque;
     }
   }
+}
 
-  // Frames: the six roles, each a site.
-  {
-    const YamlMap fm = y.Map("frames");
-    for (const std::string& role : FrameRoles()) {
-      const std::string site = fm.Get<std::string>(role);
-      const int id = mj_name2id(m, mjOBJ_SITE, site.c_str());
-      if (id < 0)
-        fm.Fail(role,
-                fmt::format("no site named '{}' in {}", site, r.model_file_.filename().string()));
-      r.frames_[role] = site;
-      r.frame_ids_[role] = id;
-    }
-    fm.Finish();
+// Step 8: the frames: each of the six roles names a site of the model.
+void ReadFrames(const YamlMap& y, const mjModel* m, const SourceFiles& files,
+                std::map<std::string, std::string>* frames, std::map<std::string, int>* frame_ids) {
+  const YamlMap fm = y.Map("frames");
+  for (const std::string& role : FrameRoles()) {
+    const std::string site = fm.Get<std::string>(role);
+    const int id = mj_name2id(m, mjOBJ_SITE, site.c_str());
+    if (id < 0) fm.Fail(role, fmt::format("no site named '{}' in {}", site, files.model_name));
+    (*frames)[role] = site;
+    (*frame_ids)[role] = id;
   }
+  fm.Finish();
+}
 
-  // Joint groups.
-  {
-    const YamlMap gm = y.Map("groups");
-    for (const std::string& group : gm.Keys()) {
-      if (group.empty() || group == "all")
-        gm.Fail(group, "a group needs a name other than 'all' (the controller's every joint)");
-      const YAML::Node list = gm.Node(group);
-      if (!list.IsSequence()) gm.Fail(group, "expected a list of joint names");
-      std::vector<int> members;
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string key = fmt::format("groups.{}[{}]", group, i);
-        if (!list[i].IsScalar()) Fail({file, LineOf(list[i]), key}, "expected a joint name");
-        const std::string jname = list[i].as<std::string>();
-        auto it = r.joint_index_.find(jname);
-        if (it == r.joint_index_.end())
-          Fail({file, LineOf(list[i]), key},
-               "unknown joint '{}' (not an actuated hinge joint of {})", jname,
-               r.model_file_.filename().string());
-        if (std::find(members.begin(), members.end(), it->second) != members.end())
-          Fail({file, LineOf(list[i]), key}, "joint '{}' is listed twice", jname);
-        members.push_back(it->second);
-      }
-      std::sort(members.begin(), members.end());
-      for (int idx : members) r.joints_[idx].groups.push_back(group);
-      r.groups_[group] = members;
+// Step 9: the joint groups: group -> indices into `joints` (sorted); each member joint gets
+// the group's name.
+std::map<std::string, std::vector<int>> ReadGroups(const YamlMap& y,
+                                                   const std::map<std::string, int>& joint_index,
+                                                   const SourceFiles& files,
+                                                   std::vector<Joint>* joints) {
+  std::map<std::string, std::vector<int>> groups;
+  const YamlMap gm = y.Map("groups");
+  for (const std::string& group : gm.Keys()) {
+    if (group.empty() || group == "all")
+      gm.Fail(group, "a group needs a name other than 'all' (the controller's every joint)");
+    const YAML::Node list = gm.Node(group);
+    if (!list.IsSequence()) gm.Fail(group, "expected a list of joint names");
+    std::vector<int> members;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = fmt::format("groups.{}[{}]", group, i);
+      if (!list[i].IsScalar()) Fail({files.yaml, LineOf(list[i]), key}, "expected a joint name");
+      const std::string jname = list[i].as<std::string>();
+      auto it = joint_index.find(jname);
+      if (it == joint_index.end())
+        Fail({files.yaml, LineOf(list[i]), key},
+             "unknown joint '{}' (not an actuated hinge joint of {})", jname, files.model_name);
+      if (std::find(members.begin(), members.end(), it->second) != members.end())
+        Fail({files.yaml, LineOf(list[i]), key}, "joint '{}' is listed twice", jname);
+      members.push_back(it->second);
     }
+    std::sort(members.begin(), members.end());
+    for (int idx : members) (*joints)[idx].groups.push_back(group);
+    groups[group] = members;
   }
+  return groups;
+}
 
-  // Home posture: listed joints in range; the rest 0, which must be in range too.
+// Step 10: the home posture (nq, the base as in the model's qpos0): listed joints in range;
+// the rest 0, which must be in range too.
+Eigen::VectorXd ReadHome(const YamlMap& y, const mjModel* m,
+                         const std::map<std::string, int>& joint_index,
+                         const std::vector<Joint>& joints, const SourceFiles& files) {
   Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
-  {
-    const YamlMap hm = y.Map("home");
-    std::set<std::string> listed;
-    for (const std::string& jname : hm.Keys()) {
-      auto it = r.joint_index_.find(jname);
-      if (it == r.joint_index_.end())
-        hm.Fail(jname, fmt::format("unknown joint (not an actuated hinge joint of {})",
-                                   r.model_file_.filename().string()));
-      const Joint& jt = r.joints_[it->second];
-      q0[jt.qpos_adr] = hm.GetInRange(jname, jt.lower, jt.upper);
-      listed.insert(jname);
-    }
-    for (const Joint& jt : r.joints_) {
-      if (listed.count(jt.name)) continue;
-      if (jt.lower > 0.0 || jt.upper < 0.0)
-        y.Fail("home", fmt::format("joint '{}' is not listed and its default 0 is outside its "
-                                   "range [{:.4f}, {:.4f}] rad",
-                                   jt.name, jt.lower, jt.upper));
-      q0[jt.qpos_adr] = 0.0;
-    }
+  const YamlMap hm = y.Map("home");
+  std::set<std::string> listed;
+  for (const std::string& jname : hm.Keys()) {
+    auto it = joint_index.find(jname);
+    if (it == joint_index.end())
+      hm.Fail(jname,
+              fmt::format("unknown joint (not an actuated hinge joint of {})", files.model_name));
+    const Joint& jt = joints[it->second];
+    q0[jt.qpos_adr] = hm.GetInRange(jname, jt.lower, jt.upper);
+    listed.insert(jname);
   }
+  for (const Joint& jt : joints) {
+    if (listed.count(jt.name)) continue;
+    if (jt.lower > 0.0 || jt.upper < 0.0)
+      y.Fail("home", fmt::format("joint '{}' is not listed and its default 0 is outside its "
+                                 "range [{:.4f}, {:.4f}] rad",
+                                 jt.name, jt.lower, jt.upper));
+    q0[jt.qpos_adr] = 0.0;
+  }
+  return q0;
+}
 
-  // Chains: ordered site or body names (a site wins over a body of the same name).
+// Step 11: the chains: ordered site or body names (a site wins over a body of the same name).
+// Fills chain -> names and returns chain -> points.
+std::map<std::string, std::vector<Point>> ReadChains(
+    const YamlMap& y, const mjModel* m, const SourceFiles& files,
+    std::map<std::string, std::vector<std::string>>* chains) {
   std::map<std::string, std::vector<Point>> chain_points;
-  {
-    const YamlMap cm = y.Map("chains");
-    for (const std::string& chain : cm.Keys()) {
-      const YAML::Node list = cm.Node(chain);
-      if (!list.IsSequence() || list.size() < 2)
-        cm.Fail(chain, "expected a list of at least two body or site names");
-      std::vector<std::string> names;
-      std::vector<Point> points;
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string key = fmt::format("chains.{}[{}]", chain, i);
-        if (!list[i].IsScalar()) Fail({file, LineOf(list[i]), key}, "expected a body or site name");
-        const std::string pname = list[i].as<std::string>();
-        const int site = mj_name2id(m, mjOBJ_SITE, pname.c_str());
-        const int body = mj_name2id(m, mjOBJ_BODY, pname.c_str());
-        if (site < 0 && body < 0)
-          Fail({file, LineOf(list[i]), key}, "no body or site named '{}' in {}", pname,
-               r.model_file_.filename().string());
-        names.push_back(pname);
-        points.push_back(site >= 0 ? Point{true, site} : Point{false, body});
-      }
-      r.chains_[chain] = names;
-      chain_points[chain] = points;
+  const YamlMap cm = y.Map("chains");
+  for (const std::string& chain : cm.Keys()) {
+    const YAML::Node list = cm.Node(chain);
+    if (!list.IsSequence() || list.size() < 2)
+      cm.Fail(chain, "expected a list of at least two body or site names");
+    std::vector<std::string> names;
+    std::vector<Point> points;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = fmt::format("chains.{}[{}]", chain, i);
+      if (!list[i].IsScalar())
+        Fail({files.yaml, LineOf(list[i]), key}, "expected a body or site name");
+      const std::string pname = list[i].as<std::string>();
+      const int site = mj_name2id(m, mjOBJ_SITE, pname.c_str());
+      const int body = mj_name2id(m, mjOBJ_BODY, pname.c_str());
+      if (site < 0 && body < 0)
+        Fail({files.yaml, LineOf(list[i]), key}, "no body or site named '{}' in {}", pname,
+             files.model_name);
+      names.push_back(pname);
+      points.push_back(site >= 0 ? Point{true, site} : Point{false, body});
     }
+    (*chains)[chain] = names;
+    chain_points[chain] = points;
   }
-  y.Finish();
+  return chain_points;
+}
 
-  // Place the base: soles on the floor, sole-centre midpoint at the origin.
-  mjData* d = mj_makeData(m);
-  const int lf = r.frame_ids_.at("left_foot");
-  const int rf = r.frame_ids_.at("right_foot");
+// Step 12: places the base in q0: soles on the floor, sole-centre midpoint at the origin (two
+// passes of moving the base by the feet's offset); leaves d's kinematics at the final q0.
+void PlaceBase(const mjModel* m, int left_foot_site, int right_foot_site, Eigen::VectorXd* q,
+               mjData* d) {
+  Eigen::VectorXd& q0 = *q;
   for (int pass = 0; pass < 2; ++pass) {
     mju_copy(d->qpos, q0.data(), m->nq);
     mj_kinematics(m, d);
     mj_comPos(m, d);
-    const double* pl = d->site_xpos + 3 * lf;
-    const double* pr = d->site_xpos + 3 * rf;
+    const double* pl = d->site_xpos + 3 * left_foot_site;
+    const double* pr = d->site_xpos + 3 * right_foot_site;
     q0[0] -= 0.5 * (pl[0] + pr[0]);
     q0[1] -= 0.5 * (pl[1] + pr[1]);
     q0[2] -= std::min(pl[2], pr[2]);
@@ -389,23 +423,80 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
   mju_copy(d->qpos, q0.data(), m->nq);
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  r.home_qpos_ = q0;
+}
 
+// Sum of the distances between consecutive chain points in d's kinematics, m.
+double ChainPointsLength(const mjData* d, const std::vector<Point>& points) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i)
+    len += (PointPosition(d, points[i]) - PointPosition(d, points[i - 1])).norm();
+  return len;
+}
+
+// Height at home: the top of the highest geom of the robot (the root body's tree) above the
+// floor, from d's kinematics, m.
+double RobotHeight(const mjModel* m, const mjData* d, int root_body) {
+  double height = 0.0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->body_rootid[m->geom_bodyid[g]] != root_body) continue;
+    height = std::max(height, GeomTop(m, d, g));
+  }
+  return height;
+}
+
+}  // namespace
+
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+RobotModel::~RobotModel() = default;
+
+RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
+  InstallMujocoHandlers();
+  RobotModel r;
+  // robot.yaml, the robot's name and its model file.
+  const fs::path yaml_file = FindRobotYaml(robot_yaml_or_folder);
+  r.yaml_file_ = yaml_file;
+  const YamlMap y = YamlMap::LoadFile(yaml_file);
+  r.name_ = y.Get<std::string>("name", yaml_file.parent_path().filename().string());
+  r.model_file_ = y.GetPath("model");
+  std::error_code ec;
+  if (!fs::is_regular_file(r.model_file_, ec))
+    y.Fail("model", fmt::format("model file '{}' does not exist", r.model_file_.string()));
+  const SourceFiles files{yaml_file.string(), r.model_file_.string(),
+                          r.model_file_.filename().string()};
+
+  // The MuJoCo model and its checks.
+  const std::map<std::string, LimitSpec> limits = ReadLimits(y);
+  r.model_.reset(LoadMujocoModel(y, r.model_file_, limits, files));
+  mjModel* m = r.model_.get();
+  CheckPhysics(m, files.model);
+  const int root_body = FindRootBody(m, files.model);
+
+  // Joints and limits.
+  r.joints_ = ReadJoints(m, files.model);
+  for (std::size_t i = 0; i < r.joints_.size(); ++i)
+    r.joint_index_[r.joints_[i].name] = static_cast<int>(i);
+  ApplyLimits(y, limits, r.joint_index_, files, m, &r.joints_);
+
+  // Frames, groups, home posture, chains; no other key.
+  ReadFrames(y, m, files, &r.frames_, &r.frame_ids_);
+  r.groups_ = ReadGroups(y, r.joint_index_, files, &r.joints_);
+  Eigen::VectorXd q0 = ReadHome(y, m, r.joint_index_, r.joints_, files);
+  const std::map<std::string, std::vector<Point>> chain_points =
+      ReadChains(y, m, files, &r.chains_);
+  y.Finish();
+
+  // Home: the base placed, mass, CoM, height, chain lengths.
+  mjData* d = mj_makeData(m);
+  PlaceBase(m, r.frame_ids_.at("left_foot"), r.frame_ids_.at("right_foot"), &q0, d);
+  r.home_qpos_ = q0;
   r.mass_ = m->body_subtreemass[root_body];
   r.home_com_ = Vec3(d->subtree_com[3 * root_body], d->subtree_com[3 * root_body + 1],
                      d->subtree_com[3 * root_body + 2]);
   r.com_height_ = r.home_com_.z();
-  r.height_ = 0.0;
-  for (int g = 0; g < m->ngeom; ++g) {
-    if (m->body_rootid[m->geom_bodyid[g]] != root_body) continue;
-    r.height_ = std::max(r.height_, GeomTop(m, d, g));
-  }
-  for (const auto& [chain, points] : chain_points) {
-    double len = 0.0;
-    for (std::size_t i = 1; i < points.size(); ++i)
-      len += (PointPosition(d, points[i]) - PointPosition(d, points[i - 1])).norm();
-    r.chain_lengths_[chain] = len;
-  }
+  r.height_ = RobotHeight(m, d, root_body);
+  for (const auto& [chain, points] : chain_points)
+    r.chain_lengths_[chain] = ChainPointsLength(d, points);
   mj_deleteData(d);
 
   return r;
