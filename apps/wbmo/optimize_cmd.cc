@@ -217,7 +217,7 @@ void Run(const OptimizeOptions& o) {
     if (f_opt)
       if (const int idx = run.history.FirstIndexWithin(*f_opt, o.rel_tol); idx >= 0)
         evals_to_opt = idx + 1;
-    nlohmann::json j = optim::ResultToJson(*c.problem, spec, run.result);
+    nlohmann::json j = optim::ResultJson(*c.problem, spec, run);
     j["evaluations_to_optimum"] = evals_to_opt ? nlohmann::json(*evals_to_opt) : nullptr;
     if (!o.out.empty()) {
       const fs::path dir =

@@ -41,54 +41,6 @@ struct RolloutOptions {
   bool json = false;
 };
 
-Vec ReadWeights(const std::string& file, const task::LiftBoxTask& t) {
-  const nlohmann::json j = LoadJsonFile(file);
-  const int n = t.dimension();
-  Vec x(n);
-  // `where` names the array: "x", or "" for a file that is the array (then the error names
-  // line 1, where the top-level value starts).
-  auto from_array = [&](const nlohmann::json& a, const std::string& where) {
-    if (!a.is_array() || static_cast<int>(a.size()) != n)
-      throw Error({file, where.empty() ? 1 : 0, where},
-                  fmt::format("expected an array of {} numbers, got {}", n,
-                              a.is_array() ? std::to_string(a.size()) : a.type_name()));
-    for (int i = 0; i < n; ++i) {
-      if (!a[static_cast<std::size_t>(i)].is_number())
-        throw Error({file, 0, fmt::format("{}[{}]", where, i)},
-                    "expected a number, got " + a[static_cast<std::size_t>(i)].dump());
-      x[i] = a[static_cast<std::size_t>(i)].get<double>();
-    }
-  };
-  const std::string variables = fmt::format("{}", fmt::join(t.variable_names(), ", "));
-  if (j.is_array()) {
-    from_array(j, "");
-  } else if (j.is_object() && j.contains("x")) {
-    for (const auto& [key, value] : j.items())
-      if (key != "x")
-        throw Error({file, 0, key}, "unknown key (an object with \"x\" holds nothing else)");
-    from_array(j["x"], "x");
-  } else if (j.is_object()) {
-    for (const auto& [key, value] : j.items())
-      if (std::find(t.variable_names().begin(), t.variable_names().end(), key) ==
-          t.variable_names().end())
-        throw Error({file, 0, key}, "unknown key (the variables are " + variables + ")");
-    for (int i = 0; i < n; ++i) {
-      const std::string& name = t.variable_names()[static_cast<std::size_t>(i)];
-      if (j.contains(name) && !j[name].is_number())
-        throw Error({file, 0, name}, "expected a number, got " + j[name].dump());
-      if (!j.contains(name))
-        throw Error({file, 0, name},
-                    "missing variable (expected a number for every variable: " + variables + ")");
-      x[i] = j[name].get<double>();
-    }
-  } else {
-    throw Error({file, 1, ""},
-                std::string("expected an array or an object of weights, got ") + j.type_name());
-  }
-  if (!x.allFinite()) throw Error({file, 0, ""}, "weights must be finite");
-  return x;
-}
-
 // Names of the weights outside the variables' bounds (they are evaluated as given).
 std::vector<std::string> OutsideBounds(const Vec& x, const task::LiftBoxTask& t) {
   std::vector<std::string> out;
@@ -118,31 +70,17 @@ LimitLoad LargestLimitTorque(const sim::RolloutLog& log) {
   return out;
 }
 
+// The evaluation's JSON (task::EvaluationJson) with what this command adds: the set, the
+// largest joint-limit torque, the weights outside their bounds.
 nlohmann::json EvaluationJson(const std::string& set, const task::Evaluation& e,
                               const task::LiftBoxTask& t, const Vec& x,
                               const sim::RolloutLog& log) {
-  nlohmann::json weights = nlohmann::json::object();
-  for (int i = 0; i < t.dimension(); ++i)
-    weights[t.variable_names()[static_cast<std::size_t>(i)]] = x[i];
-  nlohmann::json margins = nlohmann::json::object();
-  for (std::size_t i = 0; i < e.margin_names.size(); ++i)
-    margins[e.margin_names[i]] = e.margins[static_cast<Eigen::Index>(i)];
+  nlohmann::json j = task::EvaluationJson(e, t.variable_names(), x);
   const LimitLoad limit = LargestLimitTorque(log);
-  return {{"set", set},
-          {"cost", e.cost},
-          {"feasible", e.feasible},
-          {"margins", margins},
-          {"reason", e.reason},
-          {"outcome", sim::OutcomeName(e.outcome)},
-          {"steps", e.steps},
-          {"planned_steps", e.planned_steps},
-          {"grasp_step", e.grasp_step},
-          {"sim_seconds", e.sim_seconds},
-          {"wall_seconds", e.wall_seconds},
-          {"max_limit_torque",
-           {{"torque", limit.torque}, {"joint", limit.joint}, {"time", limit.time}}},
-          {"weights", weights},
-          {"weights_outside_bounds", OutsideBounds(x, t)}};
+  j["set"] = set;
+  j["max_limit_torque"] = {{"torque", limit.torque}, {"joint", limit.joint}, {"time", limit.time}};
+  j["weights_outside_bounds"] = OutsideBounds(x, t);
+  return j;
 }
 
 void PrintEvaluation(const std::string& set, const task::Evaluation& e,
@@ -217,7 +155,7 @@ void Run(const RolloutOptions& o) {
     return;
   }
   const task::InitialSet& set = t->Set(o.set);
-  const Vec x = o.weights.empty() ? t->StartPoint(set.name) : ReadWeights(o.weights, *t);
+  const Vec x = o.weights.empty() ? t->StartPoint(set.name) : ReadNamedValues(LoadJsonFile(o.weights), t->variable_names(), o.weights);
   if (!o.weights.empty()) {
     for (int i = 0; i < t->dimension(); ++i)
       if (!(x[i] >= t->lower()[i] && x[i] <= t->upper()[i]))

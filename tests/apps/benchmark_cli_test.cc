@@ -254,8 +254,8 @@ TEST(BenchmarkCli, OptimizeRunsTheLiftBoxTaskOfOneSet) {
   EXPECT_EQ(j.at("problem"), "lift_box");
   EXPECT_EQ(j.at("set"), "r_all");
   EXPECT_LE(j.at("evaluations").get<int>(), 3);
-  EXPECT_EQ(j.at("x_initial").size(), 10u);
-  EXPECT_TRUE(j.at("x_initial").contains("com_x[4]"));
+  EXPECT_EQ(j.at("initial_weights").size(), 10u);
+  EXPECT_TRUE(j.at("initial_weights").contains("com_x[4]"));
   const CliRun bad = Wbmo("optimize --config '" + config + "' --set nope --budget 3");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.err, HasSubstr("r_all"));  // lists the sets

@@ -34,7 +34,8 @@ TEST(OptimizeCli, OneRunWritesResultAndHistory) {
   EXPECT_NEAR(j["F_star"].get<double>(), -6961.81387558015, 0.7);
   const auto file = nlohmann::json::parse(ReadFile(out + "/result.json"));
   for (const char* key : {"problem", "set", "algorithm", "seed", "F_initial", "F_star", "I",
-                          "feasible", "status", "evaluations", "infeasible_evaluations", "best_x"})
+                          "feasible_end", "status", "evaluations", "infeasible_evaluations", "best_weights",
+                          "initial_weights", "best_margins", "versions"})
     EXPECT_TRUE(file.contains(key)) << key;
   EXPECT_EQ(file["evaluations"], 1500);
   const std::string csv = ReadFile(out + "/history.csv");
@@ -67,7 +68,7 @@ TEST(OptimizeCli, CmaesRefusesInfeasibleStartAndCobylaDoesNot) {
       "--problem g06 --algorithm LN_COBYLA --start infeasible --budget 300 "
       "--feasibility-tol 1e-9 --json");
   ASSERT_EQ(n.exit_code, 0) << n.err;
-  EXPECT_TRUE(nlohmann::json::parse(n.out)["feasible"].get<bool>());
+  EXPECT_TRUE(nlohmann::json::parse(n.out)["feasible_end"].get<bool>());
 }
 
 TEST(OptimizeCli, BadInputIsOneClearError) {

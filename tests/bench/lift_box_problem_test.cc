@@ -189,7 +189,7 @@ TEST(LiftBoxCampaign, TinyCampaignOnTheRealTask) {
     EXPECT_TRUE(t.HasColumn("cobyla:1:waist_z"));
     EXPECT_TRUE(fs::exists(dir.path() / "torques.csv"));
     const json r = ReadJsonFile(dir.path() / "rollouts.json");
-    EXPECT_EQ(r.at("best").at("F"), r.at("best").at("recorded_F_star"));
+    EXPECT_EQ(r.at("best").at("cost"), r.at("best").at("recorded_F_star"));
     EXPECT_FALSE(r.contains("videos"));
   }
 }

@@ -152,8 +152,8 @@ TEST(RunFiles, ResultJsonAndHistoryCsv) {
   EXPECT_DOUBLE_EQ(j["F_initial"].get<double>(), run.result.f_initial);
   EXPECT_DOUBLE_EQ(j["F_star"].get<double>(), run.result.best_f);
   EXPECT_DOUBLE_EQ(j["I"].get<double>(), 1.0 - run.result.best_f / run.result.f_initial);
-  EXPECT_TRUE(j["feasible"].get<bool>());
-  EXPECT_DOUBLE_EQ(j["best_x"]["x0"].get<double>(), run.result.best_x[0]);
+  EXPECT_TRUE(j["feasible_end"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["best_weights"]["x0"].get<double>(), run.result.best_x[0]);
   const Table t = ReadCsv(dir / "history.csv");
   EXPECT_EQ(t.data.rows(), 300);
   EXPECT_EQ(t.Meta("algorithm"), "ccmaes");

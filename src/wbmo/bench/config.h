@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "wbmo/bench/campaign.h"
+#include "wbmo/bench/problem_source.h"
 
 namespace wbmo::bench {
 

@@ -12,9 +12,11 @@
 
 #include <fmt/format.h>
 
+#include "wbmo/bench/campaign.h"
 #include "wbmo/bench/config.h"
 #include "wbmo/bench/store.h"
 #include "wbmo/common/error.h"
+#include "wbmo/common/json.h"
 #include "wbmo/common/table.h"
 #include "wbmo/common/yaml.h"
 #include "wbmo/sim/render.h"
@@ -124,31 +126,7 @@ std::unique_ptr<ProblemSource> LoadLiftBoxSource(const fs::path& config, Campaig
 
 // ---- Artifacts (Figs. 8-9, videos) -----------------------------------------------------------
 
-Vec WeightsOf(const json& named, const std::vector<std::string>& names) {
-  Vec x(static_cast<Eigen::Index>(names.size()));
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const auto it = named.find(names[i]);
-    x[static_cast<Eigen::Index>(i)] = it != named.end() && it->is_number()
-                                          ? it->get<double>()
-                                          : std::numeric_limits<double>::quiet_NaN();
-  }
-  return x;
-}
-
 namespace {
-
-json EvaluationJson(const task::Evaluation& e, const std::vector<std::string>& margin_names,
-                    const Vec& x, const std::vector<std::string>& variables) {
-  json margins = json::object(), weights = json::object();
-  for (std::size_t j = 0; j < margin_names.size(); ++j)
-    margins[margin_names[j]] = e.margins[static_cast<Eigen::Index>(j)];
-  for (std::size_t i = 0; i < variables.size(); ++i)
-    weights[variables[i]] = x[static_cast<Eigen::Index>(i)];
-  return {{"F", e.cost},        {"feasible", e.feasible},
-          {"reason", e.reason}, {"outcome", sim::OutcomeName(e.outcome)},
-          {"steps", e.steps},   {"planned_steps", e.planned_steps},
-          {"margins", margins}, {"weights", weights}};
-}
 
 std::string Cell(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan"; }
 
@@ -173,9 +151,17 @@ void LiftBoxSource::WriteArtifacts(const json& units, const CampaignSpec& spec, 
   for (const auto& u : units) {
     if (u.value("set", std::string()) != set || !u.value("feasible_end", false)) continue;
     if (!u.contains("F_star") || !u["F_star"].is_number()) continue;
-    optimized.push_back({u["id"].get<std::string>(), u["algorithm"].get<std::string>(),
-                         u["seed"].get<std::uint64_t>(), u["F_star"].get<double>(),
-                         WeightsOf(u["best_weights"], variables)});
+    const std::string id = u["id"].get<std::string>();
+    Vec x;
+    try {
+      x = ReadNamedValues(u["best_weights"], variables, id + " best_weights");
+    } catch (const Error& e) {
+      std::fprintf(stderr, "benchmark: warning: unit %s left out of the figures: %s\n", id.c_str(),
+                   e.what());
+      continue;
+    }
+    optimized.push_back({id, u["algorithm"].get<std::string>(), u["seed"].get<std::uint64_t>(),
+                         u["F_star"].get<double>(), x});
   }
 
   // Fig. 8: optimized reference trajectories (ProMP mean y(z) for the weights), z in [0, 1].
@@ -270,8 +256,8 @@ void LiftBoxSource::WriteArtifacts(const json& units, const CampaignSpec& spec, 
   WriteFileAtomically(out / "torques.csv", csv.str());
 
   json rollouts = {{"set", set},
-                   {"initial", EvaluationJson(e0, task_->margin_names(), x0, variables)},
-                   {"best", EvaluationJson(e1, task_->margin_names(), best->x, variables)}};
+                   {"initial", task::EvaluationJson(e0, variables, x0)},
+                   {"best", task::EvaluationJson(e1, variables, best->x)}};
   rollouts["best"]["unit"] = best->id;
   rollouts["best"]["recorded_F_star"] = best->f_star;
 

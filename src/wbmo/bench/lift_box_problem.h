@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "wbmo/bench/campaign.h"
+#include "wbmo/bench/problem_source.h"
 #include "wbmo/optim/optimizer.h"
 #include "wbmo/sim/log.h"
 #include "wbmo/task/lift_box.h"
@@ -54,10 +54,6 @@ class LiftBoxProblem : public optim::Problem {
 // clipping changed anything.
 Vec LiftBoxStartPoint(const task::LiftBoxTask& task, const std::string& set,
                       bool* clipped = nullptr);
-
-// The weights of a unit record's "best_weights" / "initial_weights" object in the order of
-// `names`; a missing or non-number entry is NaN (the artifacts then skip that roll-out).
-Vec WeightsOf(const nlohmann::json& named, const std::vector<std::string>& names);
 
 // The campaign over the lift-box task (Table I sets x algorithms x seeds).
 class LiftBoxSource : public ProblemSource {

@@ -29,7 +29,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wbmo/bench/campaign.h"
+#include "wbmo/bench/spec.h"
+#include "wbmo/bench/unit.h"
 
 namespace wbmo::bench {
 

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "wbmo/bench/campaign.h"
+#include "wbmo/bench/problem_source.h"
 #include "wbmo/common/yaml.h"
 
 namespace wbmo::bench {

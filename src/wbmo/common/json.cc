@@ -1,10 +1,13 @@
 #include "wbmo/common/json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "wbmo/common/error.h"
 
@@ -76,6 +79,64 @@ nlohmann::json LoadJsonFile(const std::filesystem::path& file) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ParseJson(ss.str(), file.string());
+}
+
+nlohmann::json NamedValues(const std::vector<std::string>& names, const Vec& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const std::string key = i < static_cast<Eigen::Index>(names.size())
+                                ? names[static_cast<std::size_t>(i)]
+                                : fmt::format("x{}", i);
+    j[key] = std::isfinite(x[i]) ? nlohmann::json(x[i]) : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
+Vec ReadNamedValues(const nlohmann::json& j, const std::vector<std::string>& names,
+                    const std::string& file) {
+  const auto n = static_cast<Eigen::Index>(names.size());
+  Vec x(n);
+  // `where` names the array: "x", or "" for a file that is the array (then the error names
+  // line 1, where the top-level value starts).
+  auto from_array = [&](const nlohmann::json& a, const std::string& where) {
+    if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != n)
+      throw Error({file, where.empty() ? 1 : 0, where},
+                  fmt::format("expected an array of {} numbers, got {}", n,
+                              a.is_array() ? std::to_string(a.size()) : a.type_name()));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto& v = a[static_cast<std::size_t>(i)];
+      if (!v.is_number())
+        throw Error({file, 0, fmt::format("{}[{}]", where, i)}, "expected a number, got " + v.dump());
+      x[i] = v.get<double>();
+    }
+  };
+  const std::string all = fmt::format("{}", fmt::join(names, ", "));
+  if (j.is_array()) {
+    from_array(j, "");
+  } else if (j.is_object() && j.contains("x")) {
+    for (const auto& [key, value] : j.items())
+      if (key != "x")
+        throw Error({file, 0, key}, "unknown key (an object with \"x\" holds nothing else)");
+    from_array(j["x"], "x");
+  } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items())
+      if (std::find(names.begin(), names.end(), key) == names.end())
+        throw Error({file, 0, key}, "unknown key (the variables are " + all + ")");
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::string& name = names[static_cast<std::size_t>(i)];
+      if (j.contains(name) && !j[name].is_number())
+        throw Error({file, 0, name}, "expected a number, got " + j[name].dump());
+      if (!j.contains(name))
+        throw Error({file, 0, name},
+                    "missing variable (expected a number for every variable: " + all + ")");
+      x[i] = j[name].get<double>();
+    }
+  } else {
+    throw Error({file, 1, ""},
+                std::string("expected an array or an object of weights, got ") + j.type_name());
+  }
+  if (!x.allFinite()) throw Error({file, 0, ""}, "weights must be finite");
+  return x;
 }
 
 }  // namespace wbmo

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
+#include "wbmo/common/json.h"
 #include "wbmo/optim/nlopt_optimizer.h"
 #include "wbmo/optim/one_plus_one_cmaes.h"
 
@@ -40,41 +41,43 @@ std::optional<double> ImprovementOf(const Result& r) {
 
 namespace {
 
-nlohmann::json Named(const std::vector<std::string>& names, const Vec& x) {
-  nlohmann::json j = nlohmann::json::object();
-  for (Eigen::Index i = 0; i < x.size() && i < static_cast<Eigen::Index>(names.size()); ++i)
-    j[names[static_cast<std::size_t>(i)]] = x[i];
-  return j;
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
 }  // namespace
 
-nlohmann::json ResultToJson(const Problem& problem, const RunSpec& spec, const Result& r) {
-  int major = 0, minor = 0, bugfix = 0;
-  nlopt_version(&major, &minor, &bugfix);
-  const auto names = problem.variable_names();
+nlohmann::json ResultJson(const Problem& problem, const RunSpec& spec, const RunRecord& run) {
+  const Result& r = run.result;
+  // The constraint values at best_x, from the history.
+  nlohmann::json margins = nlohmann::json::object();
+  for (const auto& e : run.history.entries) {
+    if (e.x.size() == r.best_x.size() && e.x == r.best_x) {
+      margins = NamedValues(problem.constraint_names(), e.g);
+      break;
+    }
+  }
+  const bool feasible_start = r.evaluations > 0 && r.initial_feasible;
+  const auto improvement = ImprovementOf(r);
   nlohmann::json j;
   j["problem"] = problem.name();
   j["set"] = spec.set;
-  j["algorithm"] = r.algorithm;
-  j["seed"] = r.seed;
-  j["budget"] = r.budget;
+  j["algorithm"] = spec.algorithm;
+  j["seed"] = spec.options.seed;
+  j["budget"] = spec.options.budget;
+  j["F_initial"] = feasible_start ? Finite(r.f_initial) : nlohmann::json(nullptr);
+  j["F_star"] = r.feasible ? Finite(r.best_f) : nlohmann::json(nullptr);
+  j["I"] = improvement ? Finite(*improvement) : nlohmann::json(nullptr);
+  j["feasible_start"] = feasible_start;
+  j["feasible_end"] = r.feasible;
   j["status"] = StatusName(r.status);
   j["reason"] = r.reason;
-  j["F_initial"] = r.evaluations > 0 ? nlohmann::json(r.f_initial) : nlohmann::json(nullptr);
-  j["initial_feasible"] = r.initial_feasible;
-  j["F_star"] = r.best_x.size() > 0 ? nlohmann::json(r.best_f) : nlohmann::json(nullptr);
-  j["feasible"] = r.feasible;
-  const auto improvement = ImprovementOf(r);
-  j["I"] = improvement ? nlohmann::json(*improvement) : nlohmann::json(nullptr);
   j["evaluations"] = r.evaluations;
   j["infeasible_evaluations"] = r.infeasible_evaluations;
   j["bound_rejections"] = r.bound_rejections;
-  j["best_x"] = Named(names, r.best_x);
-  j["x_initial"] = Named(names, r.x_initial);
-  if (spec.options.initial_step) j["initial_step"] = *spec.options.initial_step;
-  j["feasibility_tolerance"] = spec.options.feasibility_tolerance;
-  j["versions"] = {{"nlopt", fmt::format("{}.{}.{}", major, minor, bugfix)}};
+  j["best_weights"] = NamedValues(problem.variable_names(), r.best_x);
+  j["initial_weights"] = NamedValues(problem.variable_names(), spec.x0);
+  j["best_margins"] = margins;
   return j;
 }
 
@@ -84,7 +87,11 @@ void WriteRunFiles(const std::filesystem::path& dir, const Problem& problem, con
   const auto json_path = dir / "result.json";
   std::ofstream out(json_path);
   if (!out) Fail({json_path.string(), 0, ""}, "cannot write file");
-  out << ResultToJson(problem, spec, run.result).dump(2) << "\n";
+  nlohmann::json j = ResultJson(problem, spec, run);
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt_version(&major, &minor, &bugfix);
+  j["versions"] = {{"nlopt", fmt::format("{}.{}.{}", major, minor, bugfix)}};
+  out << j.dump(2) << "\n";
   if (!out) Fail({json_path.string(), 0, ""}, "write failed");
   Table t = run.history.ToTable();
   t.SetMeta("problem", problem.name());

@@ -46,12 +46,16 @@ RunRecord RunOptimizer(Problem& problem, const RunSpec& spec);
 // F_initial != 0.
 std::optional<double> ImprovementOf(const Result& r);
 
-// result.json: problem, set, algorithm, seed, budget, status, reason, F_initial, F_star,
-// I (Eq. 18, null when undefined), feasible, initial_feasible, evaluations,
-// infeasible_evaluations, bound_rejections, best_x and x_initial (name -> value), versions.
-nlohmann::json ResultToJson(const Problem& problem, const RunSpec& spec, const Result& r);
+// The one JSON form of a run (a campaign unit's record, `wbmo optimize`'s result.json):
+// problem, set, algorithm, seed, budget, F_initial (null unless the start is feasible),
+// F_star (null unless a feasible point was found), I (Eq. 18, null when undefined),
+// feasible_start, feasible_end, status, reason, evaluations, infeasible_evaluations,
+// bound_rejections, best_weights and initial_weights (spec.x0) as variable name -> value,
+// best_margins (constraint name -> g at best_x). Non-finite numbers are null.
+nlohmann::json ResultJson(const Problem& problem, const RunSpec& spec, const RunRecord& run);
 
-// Writes dir/result.json and dir/history.csv (History::ToTable with run metadata).
+// Writes dir/result.json (ResultJson and the NLopt version) and dir/history.csv
+// (History::ToTable with run metadata).
 void WriteRunFiles(const std::filesystem::path& dir, const Problem& problem, const RunSpec& spec,
                    const RunRecord& run);
 

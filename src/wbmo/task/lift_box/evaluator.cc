@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
+#include "wbmo/common/json.h"
 #include "wbmo/retarget/manifest.h"
 #include "wbmo/task/lift_box/cost.h"
 
@@ -18,6 +19,21 @@ double Evaluation::margin(std::string_view name) const {
     if (margin_names[i] == name) return margins[static_cast<Eigen::Index>(i)];
   }
   throw Error(fmt::format("unknown margin '{}'", name));
+}
+
+nlohmann::json EvaluationJson(const Evaluation& e, const std::vector<std::string>& variables,
+                              const Vec& x) {
+  return {{"cost", e.cost},
+          {"feasible", e.feasible},
+          {"margins", NamedValues(e.margin_names, e.margins)},
+          {"reason", e.reason},
+          {"outcome", sim::OutcomeName(e.outcome)},
+          {"steps", e.steps},
+          {"planned_steps", e.planned_steps},
+          {"grasp_step", e.grasp_step},
+          {"sim_seconds", e.sim_seconds},
+          {"wall_seconds", e.wall_seconds},
+          {"weights", NamedValues(variables, x)}};
 }
 
 namespace {

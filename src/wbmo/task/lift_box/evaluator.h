@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "wbmo/common/types.h"
 #include "wbmo/robot/robot_model.h"
 #include "wbmo/sim/log.h"
@@ -38,6 +40,12 @@ struct Evaluation {
 
   double margin(std::string_view name) const;  // throws for an unknown name
 };
+
+// The one JSON form of an Evaluation (wbmo rollout --json, a campaign's rollouts.json): cost
+// (F), feasible, margins (name -> value), reason, outcome, steps, planned_steps, grasp_step,
+// sim_seconds, wall_seconds, and the evaluated weights x (variable name -> value).
+nlohmann::json EvaluationJson(const Evaluation& e, const std::vector<std::string>& variables,
+                              const Vec& x);
 
 // Cost, margins, feasibility and the reason from a finished roll-out log.
 Evaluation Summarize(const LiftBoxLog& log, const Eigen::Ref<const Vec>& v,
