@@ -6,18 +6,21 @@
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
+#include "wbmo/control/limits/com_support.h"
+#include "wbmo/control/limits/joint_limits.h"
 #include "wbmo/control/tasks/com_task.h"
 #include "wbmo/control/tasks/frame_task.h"
 #include "wbmo/control/tasks/joint_task.h"
 
 namespace wbmo::control {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
 
 Controller::Controller(const robot::RobotModel& model, const ControllerConfig& config)
-    : model_(model),
-      data_(model),
-      stack_(config.stack),
-      joint_limits_(model, config.joint_limits),
-      period_(config.control_period) {
+    : model_(model), data_(model), stack_(config.stack), period_(config.control_period) {
   const int nv = model.nv();
   if (!(period_ > 0.0)) throw Error(config.where, "control period must be > 0");
   const std::size_t L = config.stack.levels.size();
@@ -88,7 +91,16 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
     for (const auto& term : level.terms)
       if (term.task < 0 || term.task >= num_tasks() || !(term.weight > 0.0))
         throw Error(config.where, "stack refers to a task that does not exist or has weight <= 0");
-  if (config.com_support) support_ = std::make_unique<ComSupportLimit>(model, config.support);
+  // Limits, each with its block of inequality rows.
+  if (config.joint_limits.position || config.joint_limits.velocity)
+    limits_.push_back(std::make_unique<JointLimits>(model, config.joint_limits));
+  if (config.com_support)
+    limits_.push_back(std::make_unique<ComSupportLimit>(model, config.support));
+  int m_in = 0;
+  for (const auto& limit : limits_) {
+    limit_row0_.push_back(m_in);
+    m_in += limit->num_rows();
+  }
 
   // Row layout: level by level, term by term.
   int row = 0;
@@ -107,7 +119,6 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
   tmp_rows_.setZero(row);
   lb_.setZero(nv);
   ub_.setZero(nv);
-  const int m_in = support_ ? ComSupportLimit::kMaxRows : 0;
   G_.setZero(m_in, nv);
   h_.setZero(m_in);
   dq_prev_.setZero(nv);
@@ -198,8 +209,16 @@ void Controller::ComputeTasks(const Vec& qpos) {
       b *= term.sqrt_weight;
     }
   }
-  joint_limits_.ComputeBounds(model_, qpos, period_, lb_, ub_);
-  if (support_) support_->Compute(model_, &data_, period_, G_, h_);
+  // Limits: the bounds tightened limit by limit from +-inf, each limit's own rows.
+  lb_.setConstant(-kInf);
+  ub_.setConstant(kInf);
+  for (std::size_t i = 0; i < limits_.size(); ++i) {
+    Limit& limit = *limits_[i];
+    limit.ComputeBounds(model_, data_, qpos, period_, lb_, ub_);
+    if (const int n = limit.num_rows(); n > 0)
+      limit.ComputeRows(model_, &data_, period_, G_.middleRows(limit_row0_[i], n),
+                        h_.segment(limit_row0_[i], n));
+  }
 }
 
 void Controller::SolveHierarchy() {
@@ -226,7 +245,7 @@ void Controller::SolveHierarchy() {
     }
     p.lb = lb_;
     p.ub = ub_;
-    if (support_) {
+    if (G_.rows() > 0) {
       p.C = G_;
       p.u = h_;
     }

@@ -1,9 +1,11 @@
 // The velocity-based whole-body QP controller with a stack of tasks (paper Eqs. 1-4).
 //
 // One control step at configuration q (nq, floating base included) for period T:
-//   1. kinematics of q; every task's error e_t and Jacobian J_t (control/task.h); the joint
-//      limits as bounds lb <= dq <= ub (Eqs. 2-3, control/limits/joint_limits.h); optionally
-//      the CoM support rows G dq <= h (control/limits/com_support.h);
+//   1. kinematics of q; every task's error e_t and Jacobian J_t (control/task.h); every
+//      limit of the list (control/limits/limit.h), in order: its bounds lb <= dq <= ub and
+//      its rows G dq <= h. From the config: the joint limits as bounds (Eqs. 2-3,
+//      control/limits/joint_limits.h), then optionally the CoM support rows
+//      (control/limits/com_support.h);
 //   2. the cascade over the levels k = 0, 1, ... of the stack (control/stack.h):
 //        A_k = [sqrt(w_t) J_t]_t,  b_k = [sqrt(w_t) (v_ff,t + gain_t e_t)]_t   (t in level k)
 //        dq_k = argmin ||A_k dq - b_k||^2 + eps_k ||dq||^2                      (Eq. 1)
@@ -36,8 +38,7 @@
 
 #include "wbmo/common/types.h"
 #include "wbmo/control/config.h"
-#include "wbmo/control/limits/com_support.h"
-#include "wbmo/control/limits/joint_limits.h"
+#include "wbmo/control/limits/limit.h"
 #include "wbmo/control/stack.h"
 #include "wbmo/control/task.h"
 #include "wbmo/qp/dense_qp.h"
@@ -117,9 +118,15 @@ class Controller {
   const Vec& weighted_target() const { return b_all_; }
   int level_row0(int k) const { return level_row0_[static_cast<std::size_t>(k)]; }
   int level_rows(int k) const { return level_rows_[static_cast<std::size_t>(k)]; }
-  // Joint-limit bounds on dq of the last ComputeTasks (nv).
+  // The limits, in the order they reach the QP.
+  int num_limits() const { return static_cast<int>(limits_.size()); }
+  const Limit& limit(int i) const { return *limits_[static_cast<std::size_t>(i)]; }
+  // Bounds on dq of the last ComputeTasks (nv), every limit's together.
   const Vec& lower_bounds() const { return lb_; }
   const Vec& upper_bounds() const { return ub_; }
+  // Rows G dq <= h of the last ComputeTasks, limit by limit (rows x nv, rows).
+  const Mat& inequality_matrix() const { return G_; }
+  const Vec& inequality_bound() const { return h_; }
 
  private:
   const robot::RobotModel& model_;
@@ -127,8 +134,8 @@ class Controller {
   std::vector<std::unique_ptr<Task>> tasks_;
   std::vector<double> config_weight_;  // per task
   Stack stack_;
-  JointLimits joint_limits_;
-  std::unique_ptr<ComSupportLimit> support_;
+  std::vector<std::unique_ptr<Limit>> limits_;
+  std::vector<int> limit_row0_;  // per limit, its first row of G_, h_
   double period_ = 0.005;
   std::vector<double> eps_;  // per level
 

@@ -40,8 +40,8 @@ ComSupportLimit::ComSupportLimit(const robot::RobotModel& model, const ComSuppor
   J3_.setZero();
 }
 
-void ComSupportLimit::Compute(const robot::RobotModel& model, robot::RobotData* data, double T,
-                              Eigen::Ref<Mat> G, Eigen::Ref<Vec> h) {
+void ComSupportLimit::ComputeRows(const robot::RobotModel& model, robot::RobotData* data, double T,
+                                  Eigen::Ref<Mat> G, Eigen::Ref<Vec> h) {
   const mjData* d = data->mj();
   std::array<P2, 8> corners;
   int n = 0;

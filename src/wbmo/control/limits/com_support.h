@@ -6,10 +6,12 @@
 // p_i of edge i, the CoM one control period T ahead must satisfy
 //   n_i' (c_xy + T J_com,xy dq) <= n_i' p_i - margin,
 // i.e. the QP rows  G_i dq <= h_i  with  G_i = T n_i' J_com,xy,  h_i = n_i' p_i - margin -
-// n_i' c_xy  (m). Up to kMaxRows rows; unused rows are G = 0, h = +inf.
+// n_i' c_xy  (m). Up to kMaxRows rows; unused rows are G = 0, h = +inf. A Limit
+// (control/limits/limit.h) with rows only.
 #pragma once
 
 #include "wbmo/common/types.h"
+#include "wbmo/control/limits/limit.h"
 #include "wbmo/robot/robot_data.h"
 #include "wbmo/robot/robot_model.h"
 
@@ -21,15 +23,16 @@ struct ComSupportOptions {
   double sole_width = 0.07;   // m, along its y axis
 };
 
-class ComSupportLimit {
+class ComSupportLimit : public Limit {
  public:
   static constexpr int kMaxRows = 8;  // hull of 8 corners
 
   ComSupportLimit(const robot::RobotModel& model, const ComSupportOptions& options);
 
+  int num_rows() const override { return kMaxRows; }
   // G (kMaxRows x nv) and h (kMaxRows) at the current kinematics of `data`.
-  void Compute(const robot::RobotModel& model, robot::RobotData* data, double T, Eigen::Ref<Mat> G,
-               Eigen::Ref<Vec> h);
+  void ComputeRows(const robot::RobotModel& model, robot::RobotData* data, double T,
+                   Eigen::Ref<Mat> G, Eigen::Ref<Vec> h) override;
 
   const ComSupportOptions& options() const { return options_; }
 

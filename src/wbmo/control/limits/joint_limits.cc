@@ -10,11 +10,10 @@ JointLimits::JointLimits(const robot::RobotModel& model, const JointLimitOptions
   (void)model;
 }
 
-void JointLimits::ComputeBounds(const robot::RobotModel& model, const Eigen::Ref<const Vec>& qpos,
-                                double T, Eigen::Ref<Vec> lb, Eigen::Ref<Vec> ub) const {
+void JointLimits::ComputeBounds(const robot::RobotModel& model, const robot::RobotData& /*data*/,
+                                const Eigen::Ref<const Vec>& qpos, double T, Eigen::Ref<Vec> lb,
+                                Eigen::Ref<Vec> ub) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  lb.setConstant(-kInf);
-  ub.setConstant(kInf);
   for (const robot::Joint& j : model.joints()) {
     double lo = -kInf, hi = kInf;
     const double vmax = options_.velocity_scale * j.velocity_limit;
@@ -33,8 +32,8 @@ void JointLimits::ComputeBounds(const robot::RobotModel& model, const Eigen::Ref
                                     : (0.5 * (j.lower + j.upper) - q) / T;
       }
     }
-    lb[j.dof_adr] = lo;
-    ub[j.dof_adr] = hi;
+    lb[j.dof_adr] = std::max(lo, lb[j.dof_adr]);
+    ub[j.dof_adr] = std::min(hi, ub[j.dof_adr]);
   }
 }
 
