@@ -1,6 +1,6 @@
 // The controller's configuration: task definitions, the stack (Eq. 4), the limits (Eqs. 2-3
-// and the optional CoM support) and the QP settings, read from YAML. The Controller builds
-// its tasks and limits from it on a robot (control/controller.h).
+// and the optional CoM support) and the QP settings, read from YAML. Building tasks and limits
+// from it on a robot is control/factory.h's; control/controller.h runs them.
 #pragma once
 
 #include <array>

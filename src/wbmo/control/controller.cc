@@ -6,11 +6,7 @@
 #include <fmt/format.h>
 
 #include "wbmo/common/error.h"
-#include "wbmo/control/limits/com_support.h"
-#include "wbmo/control/limits/joint_limits.h"
-#include "wbmo/control/tasks/com_task.h"
-#include "wbmo/control/tasks/frame_task.h"
-#include "wbmo/control/tasks/joint_task.h"
+#include "wbmo/control/factory.h"
 
 namespace wbmo::control {
 namespace {
@@ -34,53 +30,9 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
   }
   for (double e : eps_)
     if (!(e >= 0.0)) throw Error(config.where, "regularization must be >= 0");
-  // Tasks, resolved on the model.
+  // Tasks, resolved on the model (control/factory.h).
   for (const TaskConfig& tc : config.tasks) {
-    std::unique_ptr<Task> task;
-    switch (tc.type) {
-      case TaskType::kFrame: {
-        int frame = -1;
-        try {
-          frame = model.FrameId(tc.frame);
-        } catch (const Error& e) {
-          throw Error(tc.where, fmt::format("frame '{}': {}", tc.frame, e.what()));
-        }
-        task = std::make_unique<FrameTask>(tc.name, model, frame, tc.axes, tc.gain);
-        break;
-      }
-      case TaskType::kCom:
-        task = std::make_unique<ComTask>(
-            tc.name, model, std::array<bool, 3>{tc.axes[0], tc.axes[1], tc.axes[2]}, tc.gain);
-        break;
-      case TaskType::kJoints: {
-        std::vector<int> joints;
-        if (!tc.group.empty()) {
-          if (tc.group == "all") {
-            for (std::size_t i = 0; i < model.joints().size(); ++i)
-              joints.push_back(static_cast<int>(i));
-          } else {
-            try {
-              joints = model.GroupJoints(tc.group);
-            } catch (const Error& e) {
-              throw Error(tc.joints_where, fmt::format("joint group '{}': {}", tc.group, e.what()));
-            }
-          }
-        } else {
-          for (const std::string& jn : tc.joints) {
-            try {
-              joints.push_back(model.JointIndex(jn));
-            } catch (const Error& e) {
-              throw Error(tc.joints_where, fmt::format("joint '{}': {}", jn, e.what()));
-            }
-          }
-        }
-        if (joints.empty()) throw Error(tc.joints_where, "the joint task selects no joint");
-        task = std::make_unique<JointTask>(tc.name, model, std::move(joints), tc.gain);
-        break;
-      }
-    }
-    task->set_max_error(tc.max_error);
-    tasks_.push_back(std::move(task));
+    tasks_.push_back(MakeTask(model, tc));
     config_weight_.push_back(tc.weight);
     if (tc.gain * period_ > 1.0 + 1e-12)
       throw Error(tc.where, fmt::format("gain {} 1/s times the control period {} s is {} > 1: the "
@@ -92,10 +44,7 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
       if (term.task < 0 || term.task >= num_tasks() || !(term.weight > 0.0))
         throw Error(config.where, "stack refers to a task that does not exist or has weight <= 0");
   // Limits, each with its block of inequality rows.
-  if (config.joint_limits.position || config.joint_limits.velocity)
-    limits_.push_back(std::make_unique<JointLimits>(model, config.joint_limits));
-  if (config.com_support)
-    limits_.push_back(std::make_unique<ComSupportLimit>(model, config.support));
+  limits_ = MakeLimits(model, config);
   int m_in = 0;
   for (const auto& limit : limits_) {
     limit_row0_.push_back(m_in);

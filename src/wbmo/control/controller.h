@@ -3,8 +3,8 @@
 // One control step at configuration q (nq, floating base included) for period T:
 //   1. kinematics of q; every task's error e_t and Jacobian J_t (control/task.h); every
 //      limit of the list (control/limits/limit.h), in order: its bounds lb <= dq <= ub and
-//      its rows G dq <= h. From the config: the joint limits as bounds (Eqs. 2-3,
-//      control/limits/joint_limits.h), then optionally the CoM support rows
+//      its rows G dq <= h. From the config (control/factory.h): the joint limits as bounds
+//      (Eqs. 2-3, control/limits/joint_limits.h), then optionally the CoM support rows
 //      (control/limits/com_support.h);
 //   2. the cascade over the levels k = 0, 1, ... of the stack (control/stack.h):
 //        A_k = [sqrt(w_t) J_t]_t,  b_k = [sqrt(w_t) (v_ff,t + gain_t e_t)]_t   (t in level k)
@@ -71,9 +71,10 @@ struct ReferenceHandle {
 
 class Controller {
  public:
-  // Builds the tasks and limits on `model` (frame roles, joints and groups resolved; errors
-  // name the config key), latches every reference at the model's home posture and warms
-  // the QP workspaces up. An empty stack is allowed here (Step then returns dq = 0).
+  // Builds the tasks and limits on `model` (control/factory.h: frame roles, joints and groups
+  // resolved; errors name the config key), latches every reference at the model's home
+  // posture and warms the QP workspaces up. An empty stack is allowed here (Step then returns
+  // dq = 0).
   Controller(const robot::RobotModel& model, const ControllerConfig& config);
   ~Controller();
   Controller(const Controller&) = delete;
@@ -118,7 +119,7 @@ class Controller {
   const Vec& weighted_target() const { return b_all_; }
   int level_row0(int k) const { return level_row0_[static_cast<std::size_t>(k)]; }
   int level_rows(int k) const { return level_rows_[static_cast<std::size_t>(k)]; }
-  // The limits, in the order they reach the QP.
+  // The limits, in the order they reach the QP (control/factory.h MakeLimits).
   int num_limits() const { return static_cast<int>(limits_.size()); }
   const Limit& limit(int i) const { return *limits_[static_cast<std::size_t>(i)]; }
   // Bounds on dq of the last ComputeTasks (nv), every limit's together.
