@@ -19,9 +19,13 @@
 //      near-singular directions (damped least squares). The price is a lag: a task direction
 //      with singular value s achieves s^2 / (s^2 + eps_k) of its desired velocity, and on the
 //      top level that leaks into the held tasks (feet) as a small drift.
-//      configs/controller_s1.yaml uses 1e-8 on the top level (feet exact) and 1e-3 below,
-//      with saturated errors (Task::max_error): without both, unreachable hand or CoM
-//      references make the arm and torso joints chatter between their velocity limits.
+//      configs/controller_s1.yaml uses [1e-8, 1e-4] (feet exact on the top level, damped
+//      least squares below); configs/lift_box.yaml uses [1e-4, 3e-4] (level 1: 2 mm base
+//      drift over 10 s standing; level 2: the smallest eps of {1e-8, 1e-4, 3e-4, 1e-3}
+//      without a tick-to-tick limit cycle at the bottom of the squat; see the comment there).
+//      Both saturate the driven tasks' errors (Task::max_error, 5 cm): with 1e-8 on every
+//      level and no saturation, unreachable hand or CoM references make the arm and torso
+//      joints chatter between their velocity limits (tests/control/controller_test.cc).
 //   3. dq = dq_last (nv: free-base linear velocity in W, angular velocity in the base frame,
 //      joint rates) — integrate with mj_integratePos(q, dq, T).
 // If a level's QP fails, the step returns the previous level's dq (zero for level 0), which
