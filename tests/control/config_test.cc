@@ -1,23 +1,16 @@
+#include "wbmo/control/config.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "control/control_test_util.h"
 #include "wbmo/control/controller.h"
 
 namespace wbmo::control {
 namespace {
 
+using testing::ErrorOf;
 using ::testing::HasSubstr;
-
-const std::string kSource = WBMO_SOURCE_DIR;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 std::string LoadError(const std::string& yaml) {
   return ErrorOf([&] { LoadControllerConfig(YamlMap::LoadString(yaml, "ctl.yaml")); });
@@ -31,7 +24,7 @@ const char* kMinimal =
     "stack: \"(LeftFoot + Head) / CoM\"\n";
 
 TEST(ControllerConfig, LoadsTheShippedS1File) {
-  const ControllerConfig c = LoadControllerConfigFile(kSource + "/configs/controller_s1.yaml");
+  const ControllerConfig& c = testing::S1Config();  // LoadControllerConfigFile of the file
   ASSERT_EQ(c.tasks.size(), 7u);
   EXPECT_EQ(c.stack.num_levels(), 2);
   EXPECT_EQ(c.stack.levels[0].terms.size(), 4u);
@@ -106,7 +99,7 @@ TEST(ControllerConfig, BadConfigsGiveClearErrors) {
 }
 
 TEST(ControllerConfig, UnknownJointsAndGroupsAreReportedWhenBinding) {
-  const auto model = robot::RobotModel::Load(kSource + "/models/icub");
+  const robot::RobotModel& model = testing::IcubModel();
   auto bind = [&](const std::string& yaml) {
     return ErrorOf([&] {
       Controller ctl(model, LoadControllerConfig(YamlMap::LoadString(yaml, "ctl.yaml")));

@@ -10,36 +10,44 @@
 namespace wbmo::control {
 namespace {
 
+using testing::ClosedLoop;
 using ::testing::HasSubstr;
+using testing::S1Config;
+using testing::SitePos;
+using testing::WithStack;
 
-const std::string kSource = WBMO_SOURCE_DIR;
-
-ControllerConfig S1Config() {
-  return LoadControllerConfigFile(kSource + "/configs/controller_s1.yaml");
-}
-
-// The S1 config with another stack expression.
-ControllerConfig WithStack(ControllerConfig c, const std::string& expr) {
-  std::vector<std::string> names;
-  for (const auto& t : c.tasks) names.push_back(t.name);
-  c.stack_expression = expr;
-  c.stack = ParseStack(expr, names);
-  // One regularization per level: the config's, the last one repeated.
-  std::vector<double> eps(static_cast<std::size_t>(c.stack.num_levels()), c.regularization.back());
-  for (std::size_t k = 0; k < eps.size() && k < c.regularization.size(); ++k)
-    eps[k] = c.regularization[k];
-  c.regularization = eps;
-  return c;
-}
-
-Vec3 SitePos(const Controller& ctl, const std::string& role) {
-  return robot::FramePose(ctl.model(), ctl.data(), ctl.model().FrameId(role)).translation();
+// The position reference of frame task `task` (m, World).
+Vec3 PositionReference(const Controller& ctl, const std::string& task) {
+  return static_cast<const FrameTask&>(ctl.task(ctl.TaskIndex(task))).position_reference();
 }
 
 // Level-k task rows times dq.
 Vec Achieved(const Controller& ctl, int k, const Vec& dq) {
   return ctl.weighted_jacobian().middleRows(ctl.level_row0(k), ctl.level_rows(k)) * dq;
 }
+
+// Unreachable references: both hands 1 m down and 0.6 m forward, the waist 0.4 m down, at
+// ramp s = 1 (from the values at home, s = 0).
+struct FarReferences {
+  explicit FarReferences(const Controller& ctl)
+      : lz(ctl.Reference("LeftHand", "z")),
+        rz(ctl.Reference("RightHand", "z")),
+        lx(ctl.Reference("LeftHand", "x")),
+        rx(ctl.Reference("RightHand", "x")),
+        wz(ctl.Reference("Waist", "z")),
+        z_hand(SitePos(ctl, "left_hand").z()),
+        z_waist(SitePos(ctl, "waist").z()) {}
+  // The references at ramp s with feed-forward velocities v_hand_z, v_hand_x, v_waist (m/s).
+  void Set(Controller* ctl, double s, double v_hand_z, double v_hand_x, double v_waist) const {
+    ctl->SetReference(lz, z_hand - 1.0 * s, v_hand_z);
+    ctl->SetReference(rz, z_hand - 1.0 * s, v_hand_z);
+    ctl->SetReference(lx, 0.6 * s, v_hand_x);
+    ctl->SetReference(rx, 0.6 * s, v_hand_x);
+    ctl->SetReference(wz, z_waist - 0.4 * s, v_waist);
+  }
+  ReferenceHandle lz, rz, lx, rx, wz;
+  double z_hand, z_waist;
+};
 
 TEST(Controller, NoTaskGivesZeroVelocity) {
   ControllerConfig c;
@@ -82,12 +90,9 @@ TEST(Controller, ALowerLevelNeverChangesWhatAHigherLevelAchieves) {
     const double vz = rng.Uniform(-0.2, 0.2);
     for (Controller* c : ctls) {
       c->HoldCurrent(q);
-      const double z0 =
-          static_cast<const FrameTask&>(c->task(c->TaskIndex("Waist"))).position_reference().z();
-      c->SetReference(c->Reference("Waist", "z"), z0 + dz, vz);
-      const double hx =
-          static_cast<const FrameTask&>(c->task(c->TaskIndex("LeftHand"))).position_reference().x();
-      c->SetReference(c->Reference("LeftHand", "x"), hx + dx, 0.1);
+      c->SetReference(c->Reference("Waist", "z"), PositionReference(*c, "Waist").z() + dz, vz);
+      c->SetReference(c->Reference("LeftHand", "x"), PositionReference(*c, "LeftHand").x() + dx,
+                      0.1);
     }
     const Vec dq1 = one.Step(q).dq;
     ASSERT_TRUE(one.result().ok) << one.result().reason;
@@ -103,16 +108,10 @@ TEST(Controller, ALowerLevelNeverChangesWhatAHigherLevelAchieves) {
                                           "(LeftFoot + RightFoot + Head + Waist) / "
                                           "(LeftHand + RightHand)"));
     two_hands.HoldCurrent(q);
-    two_hands.SetReference(two_hands.Reference("Waist", "z"),
-                           static_cast<const FrameTask&>(three.task(three.TaskIndex("Waist")))
-                               .position_reference()
-                               .z(),
+    two_hands.SetReference(two_hands.Reference("Waist", "z"), PositionReference(three, "Waist").z(),
                            vz);
     two_hands.SetReference(two_hands.Reference("LeftHand", "x"),
-                           static_cast<const FrameTask&>(three.task(three.TaskIndex("LeftHand")))
-                               .position_reference()
-                               .x(),
-                           0.1);
+                           PositionReference(three, "LeftHand").x(), 0.1);
     const Vec dqh = two_hands.Step(q).dq;
     ASSERT_TRUE(two_hands.result().ok);
     EXPECT_LT((Achieved(three, 1, dq3) - Achieved(two_hands, 1, dqh)).cwiseAbs().maxCoeff(), 1e-8);
@@ -163,26 +162,15 @@ TEST(Controller, ConflictingTasksInOneLevelFollowWeightedLeastSquares) {
 
 TEST(Controller, LimitsAreNeverViolated) {
   const robot::RobotModel& model = testing::IcubModel();
-  Controller ctl(model, S1Config());
-  const double T = ctl.control_period();
-  Rng rng(4);
-  Vec q = model.home_qpos();
-  ctl.HoldCurrent(q);
-  // References far away (unreachable): the hands 1 m down and 0.6 m forward, the waist 0.4 m
-  // down, fast; joints pile up against their limits.
-  const auto lz = ctl.Reference("LeftHand", "z"), rz = ctl.Reference("RightHand", "z");
-  const auto lx = ctl.Reference("LeftHand", "x"), rx = ctl.Reference("RightHand", "x");
-  const auto wz = ctl.Reference("Waist", "z");
-  const double z_hand = SitePos(ctl, "left_hand").z(), z_waist = SitePos(ctl, "waist").z();
+  ClosedLoop loop(S1Config());
+  const Controller& ctl = loop.ctl;
+  const Vec& q = loop.q;
+  // References far away (unreachable), fast: joints pile up against their limits.
+  const FarReferences far(ctl);
   int steps_at_limit = 0;
   for (int k = 0; k < 600; ++k) {
-    const double s = std::min(1.0, k / 200.0);
-    ctl.SetReference(lz, z_hand - 1.0 * s, -1.0);
-    ctl.SetReference(rz, z_hand - 1.0 * s, -1.0);
-    ctl.SetReference(lx, 0.6 * s, 1.0);
-    ctl.SetReference(rx, 0.6 * s, 1.0);
-    ctl.SetReference(wz, z_waist - 0.4 * s, -0.5);
-    const StepResult& r = ctl.Step(q);
+    far.Set(&loop.ctl, std::min(1.0, k / 200.0), -1.0, 1.0, -0.5);
+    const StepResult& r = loop.Advance();
     ASSERT_TRUE(r.ok) << "step " << k << ": " << r.reason;
     bool at_limit = false;
     for (const robot::Joint& j : model.joints()) {
@@ -191,7 +179,6 @@ TEST(Controller, LimitsAreNeverViolated) {
       ASSERT_GE(v, ctl.lower_bounds()[j.dof_adr] - 1e-9) << j.name;
       ASSERT_LE(v, ctl.upper_bounds()[j.dof_adr] + 1e-9) << j.name;
     }
-    mj_integratePos(model.mj(), q.data(), r.dq.data(), T);
     for (const robot::Joint& j : model.joints()) {
       ASSERT_GE(q[j.qpos_adr], j.lower - 1e-9) << j.name << " step " << k;
       ASSERT_LE(q[j.qpos_adr], j.upper + 1e-9) << j.name << " step " << k;
@@ -207,27 +194,15 @@ TEST(Controller, LimitsAreNeverViolated) {
 // limits tick by tick (with eps = 1e-8 on level 2 and no error saturation it does: the
 // shoulder yaws flip between +-7 rad/s).
 TEST(Controller, UnreachableReferencesSettleWithoutChatter) {
-  const robot::RobotModel& model = testing::IcubModel();
   auto run = [&](const ControllerConfig& c) {
-    Controller ctl(model, c);
-    Vec q = model.home_qpos();
-    ctl.HoldCurrent(q);
-    const auto lz = ctl.Reference("LeftHand", "z"), rz = ctl.Reference("RightHand", "z");
-    const auto lx = ctl.Reference("LeftHand", "x"), rx = ctl.Reference("RightHand", "x");
-    const auto wz = ctl.Reference("Waist", "z");
-    const double z_hand = SitePos(ctl, "left_hand").z(), z_waist = SitePos(ctl, "waist").z();
+    ClosedLoop loop(c);
+    const FarReferences far(loop.ctl);
     double late = 0.0;  // max |dq| over the last 200 ticks
     for (int k = 0; k < 1200; ++k) {
-      const double s = std::min(1.0, k / 400.0);
-      ctl.SetReference(lz, z_hand - 1.0 * s, 0.0);
-      ctl.SetReference(rz, z_hand - 1.0 * s, 0.0);
-      ctl.SetReference(lx, 0.6 * s, 0.0);
-      ctl.SetReference(rx, 0.6 * s, 0.0);
-      ctl.SetReference(wz, z_waist - 0.4 * s, 0.0);
-      const StepResult& r = ctl.Step(q);
+      far.Set(&loop.ctl, std::min(1.0, k / 400.0), 0.0, 0.0, 0.0);
+      const StepResult& r = loop.Advance();
       EXPECT_TRUE(r.ok) << r.reason;
       if (k >= 1000) late = std::max(late, r.dq.cwiseAbs().maxCoeff());
-      mj_integratePos(model.mj(), q.data(), r.dq.data(), ctl.control_period());
     }
     return late;
   };
@@ -246,10 +221,9 @@ TEST(Controller, UnreachableReferencesSettleWithoutChatter) {
 // one-step integration error of mj_integratePos (second order in T dq).
 TEST(Controller, ClosedLoopKinematicTrackingWithS1) {
   const robot::RobotModel& model = testing::IcubModel();
-  Controller ctl(model, S1Config());
+  ClosedLoop loop(S1Config());
+  Controller& ctl = loop.ctl;
   const double T = ctl.control_period();
-  Vec q = model.home_qpos();
-  ctl.HoldCurrent(q);
   const Vec3 lf0 = SitePos(ctl, "left_foot"), rf0 = SitePos(ctl, "right_foot");
   const double waist0 = SitePos(ctl, "waist").z();
   const double com0 = robot::CenterOfMass(model, ctl.data()).x();
@@ -272,11 +246,10 @@ TEST(Controller, ClosedLoopKinematicTrackingWithS1) {
     ctl.SetReference(cx, c_ref, -0.05 * ds);
     ctl.SetReference(lz, l_ref, -0.30 * ds);
     ctl.SetReference(rz, r_ref, -0.30 * ds);
-    const StepResult& r = ctl.Step(q);
+    const StepResult& r = loop.Advance();  // the errors below are of the last step's q
     ASSERT_TRUE(r.ok) << "step " << k << ": " << r.reason;
     foot_drift = std::max({foot_drift, (SitePos(ctl, "left_foot") - lf0).norm(),
                            (SitePos(ctl, "right_foot") - rf0).norm()});
-    if (k < steps) mj_integratePos(model.mj(), q.data(), r.dq.data(), T);
   }
   const double e_w = std::abs(SitePos(ctl, "waist").z() - w_ref);
   const double e_c = std::abs(robot::CenterOfMass(model, ctl.data()).x() - c_ref);
@@ -297,38 +270,30 @@ TEST(Controller, ClosedLoopKinematicTrackingWithS1) {
 TEST(Controller, StepAllocatesNothingAfterWarmUp) {
   if (!wbmo::test::AllocationCounter::kAvailable)
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
-  const robot::RobotModel& model = testing::IcubModel();
   ControllerConfig c = S1Config();
   c.com_support = true;
-  Controller ctl(model, c);
-  Vec q = model.home_qpos();
-  ctl.HoldCurrent(q);
+  ClosedLoop loop(c);
+  Controller& ctl = loop.ctl;
   const auto wz = ctl.Reference("Waist", "z");
   const double z0 = SitePos(ctl, "waist").z();
   for (int k = 0; k < 5; ++k) {
     ctl.SetReference(wz, z0 - 0.001 * k, -0.2);
-    mj_integratePos(model.mj(), q.data(), ctl.Step(q).dq.data(), ctl.control_period());
+    loop.Advance();
   }
   const wbmo::test::AllocationCounter counter;
   for (int k = 5; k < 200; ++k) {
     ctl.SetReference(wz, z0 - 0.001 * k, -0.2);
-    const StepResult& r = ctl.Step(q);
+    const StepResult& r = loop.Advance();
     ASSERT_TRUE(r.ok) << r.reason;
-    mj_integratePos(model.mj(), q.data(), r.dq.data(), ctl.control_period());
   }
-  ctl.HoldCurrent(q);
+  ctl.HoldCurrent(loop.q);
   EXPECT_EQ(counter.count(), 0);
 }
 
 TEST(Controller, ReferenceHandlesAreCheckedOnce) {
   Controller ctl(testing::IcubModel(), S1Config());
-  auto err = [&](const std::string& task, const std::string& row) -> std::string {
-    try {
-      ctl.Reference(task, row);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "no error";
+  auto err = [&](const std::string& task, const std::string& row) {
+    return testing::ErrorOf([&] { ctl.Reference(task, row); });
   };
   EXPECT_THAT(err("Waist", "rz"), HasSubstr("task 'Waist' has no scalar reference 'rz'"));
   EXPECT_THAT(err("CoM", "z"), HasSubstr("(it has: x, y)"));
@@ -348,18 +313,16 @@ TEST(Controller, ComSupportKeepsTheComInsideThePolygon) {
     ControllerConfig c = WithStack(S1Config(), "(LeftFoot + RightFoot) / CoM");
     c.com_support = support;
     c.support.margin = 0.02;
-    Controller ctl(model, c);
-    Vec q = model.home_qpos();
-    ctl.HoldCurrent(q);
+    ClosedLoop loop(c);
+    Controller& ctl = loop.ctl;
     const auto cx = ctl.Reference("CoM", "x");
     const double x0 = robot::CenterOfMass(model, ctl.data()).x();
     double max_x = -1;
     for (int k = 0; k < 400; ++k) {
       ctl.SetReference(cx, x0 + 0.3 * std::min(1.0, k / 200.0), 0.0);
-      const StepResult& r = ctl.Step(q);
+      const StepResult& r = loop.Advance();
       EXPECT_TRUE(r.ok) << r.reason;
-      mj_integratePos(model.mj(), q.data(), r.dq.data(), ctl.control_period());
-      ctl.ComputeTasks(q);
+      ctl.ComputeTasks(loop.q);
       max_x = std::max(max_x, robot::CenterOfMass(model, ctl.data()).x());
     }
     return max_x;

@@ -1,11 +1,9 @@
 #include "wbmo/control/stack.h"
 
-#include <functional>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "wbmo/common/error.h"
+#include "control/control_test_util.h"
 
 namespace wbmo::control {
 namespace {
@@ -16,12 +14,7 @@ const std::vector<std::string> kNames = {"LeftFoot", "RightFoot", "Head", "Waist
                                          "LeftHand", "RightHand", "CoM",  "Posture"};
 
 std::string ErrorOf(const std::string& expr) {
-  try {
-    ParseStack(expr, kNames);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::ErrorOf([&] { ParseStack(expr, kNames); });
 }
 
 TEST(Stack, ParsesThePapersS1) {
