@@ -1,195 +1,22 @@
 #include "wbmo/control/controller.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
 
-#include "wbmo/control/tasks/com_task.h"
-#include "wbmo/control/tasks/frame_task.h"
-#include "wbmo/control/tasks/joint_task.h"
+#include "wbmo/common/error.h"
+#include "wbmo/control/factory.h"
 
 namespace wbmo::control {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string JoinRoles() {
-  std::string out;
-  for (const auto& r : robot::FrameRoles()) out += (out.empty() ? "" : ", ") + r;
-  return out;
-}
-
-// axes list -> flags; `names` are the allowed single axes.
-std::array<bool, 6> ParseAxes(const YamlMap& y, bool frame) {
-  std::array<bool, 6> axes{};
-  const std::vector<std::string> list = y.GetList<std::string>("axes");
-  if (list.empty()) y.Fail("axes", "expected at least one axis");
-  static const char* kNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
-  for (const std::string& a : list) {
-    bool found = false;
-    if (a == "position" || a == "all" || (a == "orientation" && frame)) {
-      const int lo = a == "orientation" ? 3 : 0;
-      const int hi = a == "position" || !frame ? 3 : 6;
-      for (int i = lo; i < hi; ++i) {
-        if (axes[i]) y.Fail("axes", fmt::format("axis '{}' listed twice", kNames[i]));
-        axes[i] = true;
-      }
-      continue;
-    }
-    for (int i = 0; i < (frame ? 6 : 3); ++i) {
-      if (a == kNames[i]) {
-        if (axes[i]) y.Fail("axes", fmt::format("axis '{}' listed twice", a));
-        axes[i] = true;
-        found = true;
-      }
-    }
-    if (!found)
-      y.Fail("axes", frame ? fmt::format("unknown axis '{}' (expected x, y, z, rx, ry, rz, "
-                                         "position, orientation or all)",
-                                         a)
-                           : fmt::format("unknown axis '{}' (expected x, y, z or all)", a));
-  }
-  return axes;
-}
-
 }  // namespace
 
-ControllerConfig LoadControllerConfig(const YamlMap& y) {
-  ControllerConfig c;
-  c.where = y.Where();
-  c.control_period = y.Get<double>("control_period", c.control_period);
-  if (!(c.control_period > 0.0)) y.Fail("control_period", "expected a period > 0 s");
-  if (y.Has("regularization")) {
-    if (y.Node("regularization").IsSequence()) {
-      c.regularization = y.GetList<double>("regularization");
-      if (c.regularization.empty()) y.Fail("regularization", "expected at least one value");
-    } else {
-      c.regularization = {y.Get<double>("regularization")};
-    }
-    for (double e : c.regularization)
-      if (e < 0.0) y.Fail("regularization", fmt::format("expected values >= 0, got {}", e));
-  }
-
-  // Tasks.
-  const YamlMap tasks = y.Map("tasks");
-  const std::vector<std::string> names = tasks.Keys();
-  if (names.empty()) y.Fail("tasks", "expected at least one task");
-  for (const std::string& name : names) {
-    const YamlMap t = tasks.Map(name);
-    TaskConfig tc;
-    tc.name = name;
-    tc.where = t.Where();
-    const std::string type = t.Get<std::string>("type");
-    if (type == "frame") {
-      tc.type = TaskType::kFrame;
-      tc.frame = t.Get<std::string>("frame");
-      const auto& roles = robot::FrameRoles();
-      if (std::find(roles.begin(), roles.end(), tc.frame) == roles.end())
-        t.Fail("frame",
-               fmt::format("unknown frame role '{}' (expected one of {})", tc.frame, JoinRoles()));
-      tc.axes = ParseAxes(t, true);
-    } else if (type == "com") {
-      tc.type = TaskType::kCom;
-      tc.axes = ParseAxes(t, false);
-    } else if (type == "joints") {
-      tc.type = TaskType::kJoints;
-      const bool has_joints = t.Has("joints"), has_group = t.Has("group");
-      if (has_joints == has_group) t.Fail("", "a joints task needs exactly one of joints, group");
-      if (has_joints) {
-        tc.joints = t.GetList<std::string>("joints");
-        if (tc.joints.empty()) t.Fail("joints", "expected at least one joint");
-        tc.joints_where = t.Where("joints");
-      } else {
-        tc.group = t.Get<std::string>("group");
-        tc.joints_where = t.Where("group");
-      }
-    } else {
-      t.Fail("type", fmt::format("unknown task type '{}' (expected frame, com or joints)", type));
-    }
-    tc.gain = t.Get<double>("gain", tc.gain);
-    if (tc.gain < 0.0) t.Fail("gain", "expected a gain >= 0 (1/s)");
-    tc.max_error = t.Get<double>("max_error", tc.max_error);
-    if (tc.max_error < 0.0) t.Fail("max_error", "expected a value >= 0 (0 = no saturation)");
-    tc.weight = t.Get<double>("weight", tc.weight);
-    if (!(tc.weight > 0.0))
-      t.Fail("weight", fmt::format("expected a weight > 0, got {}", tc.weight));
-    t.Finish();
-    c.tasks.push_back(std::move(tc));
-  }
-  tasks.Finish();
-
-  // Stack.
-  c.stack_expression = y.Get<std::string>("stack");
-  try {
-    c.stack = ParseStack(c.stack_expression, names);
-  } catch (const Error& e) {
-    y.Fail("stack", e.what());
-  }
-  if (c.regularization.size() != 1 &&
-      static_cast<int>(c.regularization.size()) != c.stack.num_levels())
-    y.Fail("regularization", fmt::format("{} values for a stack of {} levels (give one value or "
-                                         "one per level)",
-                                         c.regularization.size(), c.stack.num_levels()));
-  std::vector<bool> used(names.size(), false);
-  for (const auto& level : c.stack.levels)
-    for (const auto& term : level.terms) used[static_cast<std::size_t>(term.task)] = true;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (!used[i])
-      tasks.Fail(names[i], fmt::format("task '{}' is defined but not used in the stack", names[i]));
-
-  // Limits.
-  if (y.Has("limits")) {
-    const YamlMap l = y.Map("limits");
-    if (l.Has("joint_position")) {
-      const YamlMap p = l.Map("joint_position");
-      c.joint_limits.position = p.Get<bool>("enabled", true);
-      c.joint_limits.position_margin = p.Get<double>("margin", 0.0);
-      if (c.joint_limits.position_margin < 0.0) p.Fail("margin", "expected a margin >= 0 rad");
-      p.Finish();
-    }
-    if (l.Has("joint_velocity")) {
-      const YamlMap v = l.Map("joint_velocity");
-      c.joint_limits.velocity = v.Get<bool>("enabled", true);
-      c.joint_limits.velocity_scale = v.Get<double>("scale", 1.0);
-      if (!(c.joint_limits.velocity_scale > 0.0)) v.Fail("scale", "expected a scale > 0");
-      v.Finish();
-    }
-    if (l.Has("com_support")) {
-      const YamlMap s = l.Map("com_support");
-      c.com_support = s.Get<bool>("enabled", false);
-      c.support.margin = s.Get<double>("margin", c.support.margin);
-      c.support.sole_length = s.Get<double>("sole_length", c.support.sole_length);
-      c.support.sole_width = s.Get<double>("sole_width", c.support.sole_width);
-      if (!(c.support.sole_length > 0.0)) s.Fail("sole_length", "expected a length > 0 m");
-      if (!(c.support.sole_width > 0.0)) s.Fail("sole_width", "expected a width > 0 m");
-      s.Finish();
-    }
-    l.Finish();
-  }
-  if (y.Has("qp")) {
-    const YamlMap q = y.Map("qp");
-    c.qp_max_iterations = q.Get<int>("max_iterations", 0);
-    if (c.qp_max_iterations < 0) q.Fail("max_iterations", "expected a count >= 0");
-    q.Finish();
-  }
-  y.Finish();
-  return c;
-}
-
-ControllerConfig LoadControllerConfigFile(const std::filesystem::path& file) {
-  return LoadControllerConfig(YamlMap::LoadFile(file));
-}
-
-// ---------------------------------------------------------------------------------------------
-
 Controller::Controller(const robot::RobotModel& model, const ControllerConfig& config)
-    : model_(model),
-      data_(model),
-      stack_(config.stack),
-      joint_limits_(model, config.joint_limits),
-      period_(config.control_period) {
+    : model_(model), data_(model), stack_(config.stack), period_(config.control_period) {
   const int nv = model.nv();
   if (!(period_ > 0.0)) throw Error(config.where, "control period must be > 0");
   const std::size_t L = config.stack.levels.size();
@@ -203,53 +30,9 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
   }
   for (double e : eps_)
     if (!(e >= 0.0)) throw Error(config.where, "regularization must be >= 0");
-  // Tasks, resolved on the model.
+  // Tasks, resolved on the model (control/factory.h).
   for (const TaskConfig& tc : config.tasks) {
-    std::unique_ptr<Task> task;
-    switch (tc.type) {
-      case TaskType::kFrame: {
-        int frame = -1;
-        try {
-          frame = model.FrameId(tc.frame);
-        } catch (const Error& e) {
-          throw Error(tc.where, fmt::format("frame '{}': {}", tc.frame, e.what()));
-        }
-        task = std::make_unique<FrameTask>(tc.name, model, frame, tc.axes, tc.gain);
-        break;
-      }
-      case TaskType::kCom:
-        task = std::make_unique<ComTask>(
-            tc.name, model, std::array<bool, 3>{tc.axes[0], tc.axes[1], tc.axes[2]}, tc.gain);
-        break;
-      case TaskType::kJoints: {
-        std::vector<int> joints;
-        if (!tc.group.empty()) {
-          if (tc.group == "all") {
-            for (std::size_t i = 0; i < model.joints().size(); ++i)
-              joints.push_back(static_cast<int>(i));
-          } else {
-            try {
-              joints = model.GroupJoints(tc.group);
-            } catch (const Error& e) {
-              throw Error(tc.joints_where, fmt::format("joint group '{}': {}", tc.group, e.what()));
-            }
-          }
-        } else {
-          for (const std::string& jn : tc.joints) {
-            try {
-              joints.push_back(model.JointIndex(jn));
-            } catch (const Error& e) {
-              throw Error(tc.joints_where, fmt::format("joint '{}': {}", jn, e.what()));
-            }
-          }
-        }
-        if (joints.empty()) throw Error(tc.joints_where, "the joint task selects no joint");
-        task = std::make_unique<JointTask>(tc.name, model, std::move(joints), tc.gain);
-        break;
-      }
-    }
-    task->set_max_error(tc.max_error);
-    tasks_.push_back(std::move(task));
+    tasks_.push_back(MakeTask(model, tc));
     config_weight_.push_back(tc.weight);
     if (tc.gain * period_ > 1.0 + 1e-12)
       throw Error(tc.where, fmt::format("gain {} 1/s times the control period {} s is {} > 1: the "
@@ -260,7 +43,13 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
     for (const auto& term : level.terms)
       if (term.task < 0 || term.task >= num_tasks() || !(term.weight > 0.0))
         throw Error(config.where, "stack refers to a task that does not exist or has weight <= 0");
-  if (config.com_support) support_ = std::make_unique<ComSupportLimit>(model, config.support);
+  // Limits, each with its block of inequality rows.
+  limits_ = MakeLimits(model, config);
+  int m_in = 0;
+  for (const auto& limit : limits_) {
+    limit_row0_.push_back(m_in);
+    m_in += limit->num_rows();
+  }
 
   // Row layout: level by level, term by term.
   int row = 0;
@@ -279,7 +68,6 @@ Controller::Controller(const robot::RobotModel& model, const ControllerConfig& c
   tmp_rows_.setZero(row);
   lb_.setZero(nv);
   ub_.setZero(nv);
-  const int m_in = support_ ? ComSupportLimit::kMaxRows : 0;
   G_.setZero(m_in, nv);
   h_.setZero(m_in);
   dq_prev_.setZero(nv);
@@ -370,8 +158,16 @@ void Controller::ComputeTasks(const Vec& qpos) {
       b *= term.sqrt_weight;
     }
   }
-  joint_limits_.ComputeBounds(model_, qpos, period_, lb_, ub_);
-  if (support_) support_->Compute(model_, &data_, period_, G_, h_);
+  // Limits: the bounds tightened limit by limit from +-inf, each limit's own rows.
+  lb_.setConstant(-kInf);
+  ub_.setConstant(kInf);
+  for (std::size_t i = 0; i < limits_.size(); ++i) {
+    Limit& limit = *limits_[i];
+    limit.ComputeBounds(model_, data_, qpos, period_, lb_, ub_);
+    if (const int n = limit.num_rows(); n > 0)
+      limit.ComputeRows(model_, &data_, period_, G_.middleRows(limit_row0_[i], n),
+                        h_.segment(limit_row0_[i], n));
+  }
 }
 
 void Controller::SolveHierarchy() {
@@ -398,7 +194,7 @@ void Controller::SolveHierarchy() {
     }
     p.lb = lb_;
     p.ub = ub_;
-    if (support_) {
+    if (G_.rows() > 0) {
       p.C = G_;
       p.u = h_;
     }

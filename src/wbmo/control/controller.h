@@ -1,9 +1,11 @@
 // The velocity-based whole-body QP controller with a stack of tasks (paper Eqs. 1-4).
 //
 // One control step at configuration q (nq, floating base included) for period T:
-//   1. kinematics of q; every task's error e_t and Jacobian J_t (control/task.h); the joint
-//      limits as bounds lb <= dq <= ub (Eqs. 2-3, control/limits/joint_limits.h); optionally
-//      the CoM support rows G dq <= h (control/limits/com_support.h);
+//   1. kinematics of q; every task's error e_t and Jacobian J_t (control/task.h); every
+//      limit of the list (control/limits/limit.h), in order: its bounds lb <= dq <= ub and
+//      its rows G dq <= h. From the config (control/factory.h): the joint limits as bounds
+//      (Eqs. 2-3, control/limits/joint_limits.h), then optionally the CoM support rows
+//      (control/limits/com_support.h);
 //   2. the cascade over the levels k = 0, 1, ... of the stack (control/stack.h):
 //        A_k = [sqrt(w_t) J_t]_t,  b_k = [sqrt(w_t) (v_ff,t + gain_t e_t)]_t   (t in level k)
 //        dq_k = argmin ||A_k dq - b_k||^2 + eps_k ||dq||^2                      (Eq. 1)
@@ -17,9 +19,13 @@
 //      near-singular directions (damped least squares). The price is a lag: a task direction
 //      with singular value s achieves s^2 / (s^2 + eps_k) of its desired velocity, and on the
 //      top level that leaks into the held tasks (feet) as a small drift.
-//      configs/controller_s1.yaml uses 1e-8 on the top level (feet exact) and 1e-3 below,
-//      with saturated errors (Task::max_error): without both, unreachable hand or CoM
-//      references make the arm and torso joints chatter between their velocity limits.
+//      configs/controller_s1.yaml uses [1e-8, 1e-4] (feet exact on the top level, damped
+//      least squares below); configs/lift_box.yaml uses [1e-4, 3e-4] (level 1: 2 mm base
+//      drift over 10 s standing; level 2: the smallest eps of {1e-8, 1e-4, 3e-4, 1e-3}
+//      without a tick-to-tick limit cycle at the bottom of the squat; see the comment there).
+//      Both saturate the driven tasks' errors (Task::max_error, 5 cm): with 1e-8 on every
+//      level and no saturation, unreachable hand or CoM references make the arm and torso
+//      joints chatter between their velocity limits (tests/control/controller_test.cc).
 //   3. dq = dq_last (nv: free-base linear velocity in W, angular velocity in the base frame,
 //      joint rates) — integrate with mj_integratePos(q, dq, T).
 // If a level's QP fails, the step returns the previous level's dq (zero for level 0), which
@@ -30,17 +36,13 @@
 // A Controller is one thread's object; the RobotModel must outlive it.
 #pragma once
 
-#include <array>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "wbmo/common/error.h"
 #include "wbmo/common/types.h"
-#include "wbmo/common/yaml.h"
-#include "wbmo/control/limits/com_support.h"
-#include "wbmo/control/limits/joint_limits.h"
+#include "wbmo/control/config.h"
+#include "wbmo/control/limits/limit.h"
 #include "wbmo/control/stack.h"
 #include "wbmo/control/task.h"
 #include "wbmo/qp/dense_qp.h"
@@ -48,62 +50,6 @@
 #include "wbmo/robot/robot_model.h"
 
 namespace wbmo::control {
-
-enum class TaskType { kFrame, kCom, kJoints };
-
-// One task definition of the config.
-struct TaskConfig {
-  std::string name;
-  TaskType type = TaskType::kFrame;
-  std::string frame;                // kFrame: a role of robot::FrameRoles()
-  std::array<bool, 6> axes{};       // kFrame: x y z rx ry rz; kCom: x y z (first three)
-  std::vector<std::string> joints;  // kJoints: joint names, or empty with `group`
-  std::string group;                // kJoints: a joint group of robot.yaml, or "all"
-  double gain = 10.0;               // 1/s
-  double weight = 1.0;              // > 0, multiplies the weight written in the stack
-  double max_error = 0.0;           // >= 0, error saturation (m or rad, Task::max_error), 0 off
-  ErrorContext where;               // the task's config entry (for errors against the model)
-  ErrorContext joints_where;        // its joints / group key
-};
-
-struct ControllerConfig {
-  std::vector<TaskConfig> tasks;
-  std::string stack_expression;  // e.g. the paper's S1 (Eq. 4)
-  Stack stack;                   // parsed, indices into `tasks`
-  JointLimitOptions joint_limits;
-  bool com_support = false;
-  ComSupportOptions support;
-  double control_period = 0.005;                // s
-  std::vector<double> regularization = {1e-8};  // eps per level, or one value for all
-  int qp_max_iterations = 0;                    // 0 = the QP solver's default
-  ErrorContext where;                           // the config section
-};
-
-// The controller section of a config (configs/controller_s1.yaml, or the `controller:` entry
-// of configs/lift_box.yaml):
-//   control_period: 0.005          # s, > 0
-//   regularization: 1.0e-8         # >= 0; or a list, one per stack level
-//   tasks:                         # name -> definition; names are used in `stack`
-//     LeftFoot: {type: frame, frame: left_foot, axes: [x, y, z, rx, ry, rz], gain: 10}
-//     Head:     {type: joints, group: neck}          # or joints: [neck_pitch, ...]; group: all
-//     CoM:      {type: com, axes: [x, y], weight: 1}
-//   stack: "(LeftFoot + Head) / (CoM)"
-//   limits:                        # optional, defaults shown
-//     joint_position: {enabled: true, margin: 0.0}      # rad
-//     joint_velocity: {enabled: true, scale: 1.0}
-//     com_support: {enabled: false, margin: 0.01, sole_length: 0.16, sole_width: 0.07}
-//   qp: {max_iterations: 0}        # optional
-// axes: any of x, y, z, rx, ry, rz (com: x, y, z), or the shorthands position, orientation,
-// all. max_error >= 0 (m or rad; default 0 = no saturation, see control/task.h). gain >= 0
-// (default 10) with gain * control_period <= 1 (checked when the Controller is
-// built: the error then shrinks by (1 - gain T) per step; gain = 1/T is deadbeat), weight > 0
-// (default 1). Unknown keys, task types, frame roles,
-// task names in the stack, defined-but-unused tasks, non-positive weights and an empty stack
-// are errors naming the file, line and key. Joint and group names are checked against the
-// robot when the Controller is built.
-ControllerConfig LoadControllerConfig(const YamlMap& section);
-// A file whose top level is the section above.
-ControllerConfig LoadControllerConfigFile(const std::filesystem::path& file);
 
 struct LevelReport {
   qp::QpStatus status = qp::QpStatus::kOptimal;
@@ -129,9 +75,10 @@ struct ReferenceHandle {
 
 class Controller {
  public:
-  // Builds the tasks and limits on `model` (frame roles, joints and groups resolved; errors
-  // name the config key), latches every reference at the model's home posture and warms
-  // the QP workspaces up. An empty stack is allowed here (Step then returns dq = 0).
+  // Builds the tasks and limits on `model` (control/factory.h: frame roles, joints and groups
+  // resolved; errors name the config key), latches every reference at the model's home
+  // posture and warms the QP workspaces up. An empty stack is allowed here (Step then returns
+  // dq = 0).
   Controller(const robot::RobotModel& model, const ControllerConfig& config);
   ~Controller();
   Controller(const Controller&) = delete;
@@ -176,9 +123,15 @@ class Controller {
   const Vec& weighted_target() const { return b_all_; }
   int level_row0(int k) const { return level_row0_[static_cast<std::size_t>(k)]; }
   int level_rows(int k) const { return level_rows_[static_cast<std::size_t>(k)]; }
-  // Joint-limit bounds on dq of the last ComputeTasks (nv).
+  // The limits, in the order they reach the QP (control/factory.h MakeLimits).
+  int num_limits() const { return static_cast<int>(limits_.size()); }
+  const Limit& limit(int i) const { return *limits_[static_cast<std::size_t>(i)]; }
+  // Bounds on dq of the last ComputeTasks (nv), every limit's together.
   const Vec& lower_bounds() const { return lb_; }
   const Vec& upper_bounds() const { return ub_; }
+  // Rows G dq <= h of the last ComputeTasks, limit by limit (rows x nv, rows).
+  const Mat& inequality_matrix() const { return G_; }
+  const Vec& inequality_bound() const { return h_; }
 
  private:
   const robot::RobotModel& model_;
@@ -186,8 +139,8 @@ class Controller {
   std::vector<std::unique_ptr<Task>> tasks_;
   std::vector<double> config_weight_;  // per task
   Stack stack_;
-  JointLimits joint_limits_;
-  std::unique_ptr<ComSupportLimit> support_;
+  std::vector<std::unique_ptr<Limit>> limits_;
+  std::vector<int> limit_row0_;  // per limit, its first row of G_, h_
   double period_ = 0.005;
   std::vector<double> eps_;  // per level
 
