@@ -221,7 +221,11 @@ TEST(Controller, UnreachableReferencesSettleWithoutChatter) {
 // one-step integration error of mj_integratePos (second order in T dq).
 TEST(Controller, ClosedLoopKinematicTrackingWithS1) {
   const robot::RobotModel& model = testing::IcubModel();
-  ClosedLoop loop(S1Config());
+  // Hard priority with a vanishing damping on level 1: the feet must stay put to 1 um. (The
+  // shipped eps_1 = 1e-4 trades a documented drift for conditioning: 2 um here.)
+  ControllerConfig config = S1Config();
+  config.regularization = {1e-8, config.regularization.back()};
+  ClosedLoop loop(config);
   Controller& ctl = loop.ctl;
   const double T = ctl.control_period();
   const Vec3 lf0 = SitePos(ctl, "left_foot"), rf0 = SitePos(ctl, "right_foot");

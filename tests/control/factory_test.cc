@@ -35,7 +35,7 @@ TEST(MakeTask, BuildsEachTypeWithItsGainAndSaturation) {
   EXPECT_DOUBLE_EQ(foot->gain(), 200.0);
   EXPECT_EQ(foot->max_error(), 0.0);
   const auto waist = MakeTask(model, Entry(s1, "Waist"));
-  EXPECT_EQ(waist->dim(), 4);  // z, orientation
+  EXPECT_EQ(waist->dim(), 1);  // z only (the paper's waist task)
   EXPECT_DOUBLE_EQ(waist->max_error(), 0.05);
   const auto com = MakeTask(model, Entry(s1, "CoM"));
   ASSERT_NE(dynamic_cast<const ComTask*>(com.get()), nullptr);

@@ -24,10 +24,9 @@ const robot::RobotModel& Model() {
   return model;
 }
 
-// The controller section of the shipped experiment config (stack S1, Eq. 4).
+// The shipped experiment's controller (configs/controller_s1.yaml: stack S1, Eq. 4).
 control::ControllerConfig Controller() {
-  const YamlMap root = YamlMap::LoadFile(kSource / "configs/lift_box.yaml");
-  return control::LoadControllerConfig(root.Map("controller"));
+  return control::LoadControllerConfigFile(kSource / "configs/controller_s1.yaml");
 }
 
 RolloutOptions Options(const control::ControllerConfig& c, double duration) {

@@ -22,10 +22,13 @@ using ::testing::Not;
 const std::filesystem::path kConfig =
     std::filesystem::path(WBMO_SOURCE_DIR) / "configs/lift_box.yaml";
 
-// Loads the shipped config, lets `edit` change it, and parses the result (as if it were a
-// file in configs/, so relative paths still resolve).
+// Loads the shipped config with its controller file embedded as the `controller:` mapping
+// (the other form the loader takes), lets `edit` change it, and parses the result (as if it
+// were a file in configs/, so relative paths still resolve).
 LiftBoxConfig LoadEdited(const std::function<void(YAML::Node&)>& edit) {
   YAML::Node root = YAML::LoadFile(kConfig.string());
+  root["controller"] =
+      YAML::LoadFile((kConfig.parent_path() / root["controller"].as<std::string>()).string());
   edit(root);
   YAML::Emitter out;
   out << root;
@@ -116,8 +119,10 @@ TEST(LiftBoxConfig, BadMappingsAreErrorsNamingTheKey) {
               HasSubstr("task axis 'Waist.z' is driven twice"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["variables"][1]["trajectory"] = "elbow"; }),
               HasSubstr("variables[1].trajectory: 'elbow' is not one of the trajectories"));
-  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"] = 3; }),
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"] = YAML::Load("[1, 2]"); }),
               HasSubstr("controller: expected a mapping"));
+  EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"] = "no_such_controller.yaml"; }),
+              HasSubstr("controller: cannot open"));
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["controller"]["tasks"]["CoM"]["gian"] = 1; }),
               HasSubstr("controller.tasks.CoM.gian: unknown key"));
   // A trajectory on an axis the controller does not drive.
@@ -132,6 +137,39 @@ CampaignSectionReader Keep(std::string* text) {
     e << section.node();
     *text = e.c_str();
   };
+}
+
+TEST(LiftBoxConfig, TheControllerIsItsOwnFileOrAnEmbeddedMapping) {
+  const LiftBoxConfig file = LoadLiftBoxConfig(kConfig);
+  const LiftBoxConfig embedded = LoadEdited([](YAML::Node&) {});
+  EXPECT_EQ(file.controller.stack_expression, embedded.controller.stack_expression);
+  EXPECT_EQ(file.controller.regularization, embedded.controller.regularization);
+  ASSERT_EQ(file.controller.tasks.size(), embedded.controller.tasks.size());
+  for (std::size_t i = 0; i < file.controller.tasks.size(); ++i)
+    EXPECT_EQ(file.controller.tasks[i].name, embedded.controller.tasks[i].name);
+  // An error in the controller file names that file.
+  const fs::path dir = fs::temp_directory_path() / ("wbmo_ctrl_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  YAML::Node root = YAML::LoadFile(kConfig.string());
+  YAML::Node ctrl = YAML::LoadFile((kConfig.parent_path() / "controller_s1.yaml").string());
+  ctrl["control_period"] = 0.0025;
+  root["controller"] = "broken_controller.yaml";
+  root["robot"] = (kConfig.parent_path() / root["robot"].as<std::string>()).string();
+  root["demonstrations"]["manifest"] =
+      (kConfig.parent_path() / root["demonstrations"]["manifest"].as<std::string>()).string();
+  YAML::Emitter a, b;
+  a << root;
+  b << ctrl;
+  std::ofstream(dir / "experiment.yaml") << a.c_str();
+  std::ofstream(dir / "broken_controller.yaml") << b.c_str();
+  try {
+    LoadLiftBoxConfig(dir / "experiment.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("broken_controller.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("control_period"));
+  }
+  fs::remove_all(dir);
 }
 
 TEST(LiftBoxConfig, QuickConfigIsTheSameExperiment) {

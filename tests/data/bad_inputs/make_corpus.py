@@ -181,6 +181,11 @@ write(M, "bvh_renamed.mvnx", bvh())
 cfg = strip_comments(read("configs/lift_box.yaml"))
 cfg = once(cfg, "robot: ../models/icub", "robot: " + UP + "models/icub")
 cfg = once(cfg, "manifest: ../data/demos/manifest.yaml", "manifest: " + UP + "data/demos/manifest.yaml")
+# The controller file embedded as the `controller:` mapping (the loader's other form), so that
+# the mutations below can reach its keys.
+ctrl = strip_comments(read("configs/controller_s1.yaml"))
+cfg = once(cfg, "controller: controller_s1.yaml\n",
+           "controller:\n" + "".join("  " + l + "\n" if l else "\n" for l in ctrl.splitlines()))
 write("base", "lift_box.yaml", cfg)
 C = "config"
 write(C, "duplicate_rollout_duration.yaml",

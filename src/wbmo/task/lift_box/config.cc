@@ -148,10 +148,12 @@ ErrorContext LiftBoxConfig::Where(const std::string& key) const {
 
 namespace {
 
-// The experiment's canonical text: the mapping without its campaign section.
-std::string ExperimentText(const YAML::Node& root) {
+// The experiment's canonical text: the mapping without its campaign section, with the
+// controller as read (a referenced controller file's content in place of its name).
+std::string ExperimentText(const YAML::Node& root, const YAML::Node& controller) {
   YAML::Node copy = YAML::Clone(root);
   copy.remove("optimization");
+  copy["controller"] = YAML::Clone(controller);
   YAML::Emitter emitter;
   emitter << copy;
   return emitter.c_str();
@@ -161,7 +163,6 @@ std::string ExperimentText(const YAML::Node& root) {
 
 LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root, const CampaignSectionReader& campaign) {
   LiftBoxConfig c;
-  c.experiment = ExperimentText(root.node());
   c.file = root.file();
   c.robot = root.GetInputPath("robot", YamlMap::PathKind::kFileOrDirectory);
   Remember(&c, root, "robot");
@@ -205,7 +206,11 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root, const CampaignSectionReade
   ParseVariables(root, &c);
   ParseSets(root.Map("sets"), &c);
 
-  const YamlMap controller = root.Map("controller");
+  // The controller: its own file (a path, e.g. controller_s1.yaml) or an embedded mapping.
+  const YamlMap controller = root.Has("controller") && root.Node("controller").IsScalar()
+                                 ? root.LoadReferenced("controller")
+                                 : root.Map("controller");
+  c.experiment = ExperimentText(root.node(), controller.node());
   c.controller = control::LoadControllerConfig(controller);
   Remember(&c, root, "controller");
 
@@ -285,6 +290,9 @@ LiftBoxConfig LoadLiftBoxConfig(const std::filesystem::path& file,
   LiftBoxConfig c;
   if (root.Has("overrides")) {
     YAML::Node node = YAML::Clone(base_map.node());
+    // Overrides may reach into the controller: a referenced controller file is inlined first.
+    if (base_map.Has("controller") && base_map.Node("controller").IsScalar())
+      node["controller"] = YAML::Clone(base_map.LoadReferenced("controller").node());
     ApplyOverrides(root, node);
     c = ParseLiftBoxConfig(YamlMap(node, base_map.file(), ""));
     YAML::Emitter emitter;
