@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include "wbmo/common/error.h"
 
 namespace wbmo {
@@ -12,12 +14,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    ParseJson(text, "in.json");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return wbmo::ErrorOf([&] { ParseJson(text, "in.json"); });
 }
 
 TEST(Json, ParsesValidText) {

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include "wbmo/common/error.h"
 
 namespace wbmo {
@@ -19,12 +21,7 @@ std::filesystem::path TempFile(const std::string& name, const std::string& text)
 }
 
 std::string ErrorOf(const std::filesystem::path& p) {
-  try {
-    ReadCsv(p);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return wbmo::ErrorOf([&] { ReadCsv(p); });
 }
 
 TEST(Table, RoundTripIsExact) {

@@ -6,21 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include "wbmo/common/rng.h"
 
 namespace wbmo {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 TEST(YamlMap, ReadsScalarsListsAndMaps) {
   auto y = YamlMap::LoadString("a: 1.5\nb: [1, 2, 3]\nc: {d: hello}\ne: true\n", "t.yaml");

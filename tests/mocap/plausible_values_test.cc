@@ -14,6 +14,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include "mocap/test_paths.h"
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/lift.h"
@@ -50,12 +52,7 @@ fs::path Mutated(const std::string& ext, const std::string& from, const std::str
 }
 
 std::string ErrorOf(const fs::path& file, const BvhOptions& options = {}) {
-  try {
-    ReadRecording(file, options);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return wbmo::ErrorOf([&] { ReadRecording(file, options); });
 }
 
 TEST(BvhPlausible, FrameTimeOutsideOneMillisecondToOneSecond) {

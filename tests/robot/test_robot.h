@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "error_of.h"
 #include "wbmo/common/error.h"
 #include "wbmo/common/rng.h"
 #include "wbmo/robot/robot_data.h"
@@ -22,14 +23,7 @@ inline const RobotModel& Icub() {
   return model;
 }
 
-inline std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using wbmo::ErrorOf;
 
 // A random configuration: joints uniform in their ranges, base position near home,
 // base orientation a uniformly random unit quaternion.

@@ -8,6 +8,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "error_of.h"
 #include <yaml-cpp/yaml.h>
 
 #include "wbmo/task/lift_box.h"
@@ -36,12 +38,7 @@ LiftBoxConfig LoadEdited(const std::function<void(YAML::Node&)>& edit) {
 }
 
 std::string ErrorOf(const std::function<void(YAML::Node&)>& edit) {
-  try {
-    LoadEdited(edit);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return wbmo::ErrorOf([&] { LoadEdited(edit); });
 }
 
 TEST(LiftBoxConfig, ShippedConfigHasThePapersValues) {
