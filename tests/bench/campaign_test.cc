@@ -3,6 +3,7 @@
 // thread, a rerun runs nothing, a changed config is refused.
 #include "wbmo/bench/campaign.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "wbmo/bench/store.h"
 #include "wbmo/bench/test_problem_source.h"
 #include "wbmo/common/error.h"
+#include "wbmo/optim/run.h"
 
 namespace wbmo::bench {
 namespace {
@@ -107,6 +109,48 @@ TEST(Campaign, HashCoversProblemAndAlgorithmsOnly) {
   EXPECT_NE(ConfigHash(g06, a), ConfigHash(g06, c));
   EXPECT_NE(ConfigHash(g06, a), ConfigHash(g07, a));
   EXPECT_EQ(ConfigHash(g06, a).size(), 16u);
+}
+
+// A unit record's history (f and feasible per evaluation) rebuilds the run's History as far as
+// `wbmo optimize --runs` summarizes it (optim::HistoryOf): feasibility, best feasible f and the
+// evaluations to the optimum of the run itself.
+TEST(Campaign, RecordHistoryRebuildsTheRunsHistory) {
+  const TestProblemSource source("g06");
+  CampaignSpec spec = TinySpec(300);
+  spec.feasibility_tolerance = 1e-9;
+  const Unit unit = MakeUnits(spec, source.SetNames(), {"infeasible"}, {"cobyla"}).at(0);
+  const auto problem = source.MakeProblem(unit.set);
+  const json record = RunUnit(unit, spec, source, *problem, "hash", json::object());
+  std::vector<double> f;
+  std::vector<bool> feasible;
+  for (const auto& v : record["history"]["f"])  // null: not finite
+    f.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+  for (const auto& v : record["history"]["feasible"]) feasible.push_back(v.get<int>() != 0);
+  const optim::History rebuilt = optim::HistoryOf(f, feasible);
+
+  optim::RunSpec rs;
+  rs.algorithm = "cobyla";
+  rs.x0 = source.StartPoint("infeasible");
+  rs.options.budget = 300;
+  rs.options.feasibility_tolerance = 1e-9;
+  const auto fresh = source.MakeProblem(unit.set);
+  const optim::RunRecord run = optim::RunOptimizer(*fresh, rs);
+  ASSERT_EQ(rebuilt.size(), run.history.size());
+  EXPECT_FALSE(run.history.entries.front().feasible);  // some infeasible entries first
+  for (int i = 0; i < rebuilt.size(); ++i) {
+    const auto& a = rebuilt.entries[static_cast<std::size_t>(i)];
+    const auto& b = run.history.entries[static_cast<std::size_t>(i)];
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.feasible, b.feasible) << i;
+    EXPECT_EQ(a.any_feasible, b.any_feasible) << i;
+    if (b.any_feasible) {
+      EXPECT_EQ(a.best_feasible_f, b.best_feasible_f) << i;
+    }
+  }
+  const double f_opt = -6961.81387558015;
+  EXPECT_GE(run.history.FirstIndexWithin(f_opt, 1e-4), 1);
+  EXPECT_EQ(rebuilt.FirstIndexWithin(f_opt, 1e-4), run.history.FirstIndexWithin(f_opt, 1e-4));
+  EXPECT_THROW(optim::HistoryOf({1.0}, {}), Error);
 }
 
 TEST(Campaign, TinyCampaignEndToEnd) {

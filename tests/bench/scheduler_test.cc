@@ -123,6 +123,21 @@ TEST(Progress, CountsBestPerSetAndEta) {
   EXPECT_EQ(p.BestLine(), "best F*: r1 120 s1 300");
 }
 
+// The bar moves within a unit: running evaluations count as their share of a unit.
+TEST(Progress, FractionCountsRunningEvaluations) {
+  Progress one(ProgressMode::kQuiet, stderr, 30.0, {"feasible"}, 1, 0, 200);
+  EXPECT_DOUBLE_EQ(one.Fraction(), 0.0);
+  one.AddEvaluations(50);
+  EXPECT_DOUBLE_EQ(one.Fraction(), 0.25);
+  EXPECT_THAT(one.StatusLine(), ::testing::StartsWith("0/1 units  25%"));
+  one.UnitDone("feasible", 200, 50, true, 1.0);
+  EXPECT_DOUBLE_EQ(one.Fraction(), 1.0);
+  // 1 of 4 units finished before; 3 to run with 100 evaluations each.
+  Progress resumed(ProgressMode::kQuiet, stderr, 30.0, {"r1"}, 4, 1, 300);
+  resumed.AddEvaluations(50);
+  EXPECT_DOUBLE_EQ(resumed.Fraction(), (1 + 0.5) / 4);
+}
+
 TEST(Progress, Durations) {
   EXPECT_EQ(FormatDuration(0), "0:00");
   EXPECT_EQ(FormatDuration(65.4), "1:05");

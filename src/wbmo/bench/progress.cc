@@ -29,6 +29,7 @@ Progress::Progress(ProgressMode mode, std::FILE* stream, double interval,
       interval_(interval),
       sets_(std::move(sets)),
       total_units_(total_units),
+      already_done_(already_done),
       done_units_(already_done),
       total_budget_(total_budget),
       start_(std::chrono::steady_clock::now()),
@@ -64,10 +65,22 @@ double Progress::Eta() const {
   return remaining * elapsed / done;
 }
 
+double Progress::Fraction() const {
+  if (total_units_ <= 0) return 1.0;
+  const int pending = total_units_ - already_done_;
+  if (pending <= 0 || total_budget_ <= 0) return std::min(1.0, 1.0 * done_units_ / total_units_);
+  // This run's share by evaluations, as the ETA counts them.
+  const double work =
+      static_cast<double>(done_budget_ + std::max<long long>(0, running_evals_.load())) /
+      static_cast<double>(total_budget_);
+  return std::clamp((already_done_ + pending * std::min(1.0, work)) / total_units_, 0.0, 1.0);
+}
+
 std::string Progress::StatusLine() const {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double pct = total_units_ > 0 ? 100.0 * done_units_ / total_units_ : 100.0;
+  // Rounded down (a unit still running is not 100%), round-off of exact ratios aside.
+  const double pct = std::floor(100.0 * Fraction() + 1e-9);
   return fmt::format("{}/{} units  {:.0f}%  elapsed {}  ETA {}", done_units_, total_units_, pct,
                      FormatDuration(elapsed), FormatDuration(Eta()));
 }
@@ -108,7 +121,7 @@ void Progress::Draw(bool final) {
   winsize ws{};
   if (::ioctl(::fileno(stream_), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) width = ws.ws_col;
   constexpr int kBar = 24;
-  const int filled = total_units_ > 0 ? kBar * done_units_ / total_units_ : kBar;
+  const int filled = std::clamp(static_cast<int>(kBar * Fraction()), 0, kBar);
   std::string line1 = "[";
   line1.append(static_cast<std::size_t>(filled), '#');
   line1.append(static_cast<std::size_t>(kBar - filled), '.');

@@ -9,6 +9,9 @@
 // ETA: work is counted in evaluations. A finished unit counts its full budget K (runs that
 // stop early, e.g. an infeasible CMA-ES start, make the ETA shrink), a running unit its
 // evaluations so far; ETA = remaining budget / (budget done per second in this run).
+// The bar and the percentage show Fraction(): the units finished before, plus this run's units
+// in the share of its budget done as the ETA counts it, so that a bar of one long unit
+// (`wbmo optimize`) moves too.
 #pragma once
 
 #include <atomic>
@@ -51,7 +54,8 @@ class Progress {
   // The current status line(s), for tests.
   std::string StatusLine() const;
   std::string BestLine() const;
-  double Eta() const;  // seconds, < 0 when unknown
+  double Eta() const;       // seconds, < 0 when unknown
+  double Fraction() const;  // in [0, 1] (header)
 
  private:
   void Draw(bool final);
@@ -61,6 +65,7 @@ class Progress {
   double interval_;
   std::vector<std::string> sets_;
   int total_units_;
+  int already_done_;
   int done_units_;
   long long total_budget_;
   long long done_budget_ = 0;

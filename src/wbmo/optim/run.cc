@@ -103,6 +103,26 @@ void WriteRunFiles(const std::filesystem::path& dir, const Problem& problem, con
   WriteCsv(dir / "history.csv", t);
 }
 
+History HistoryOf(const std::vector<double>& f, const std::vector<bool>& feasible) {
+  if (f.size() != feasible.size())
+    throw Error(fmt::format("a history of {} f values and {} feasibility flags", f.size(),
+                            feasible.size()));
+  History h;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    HistoryEntry e;
+    e.index = static_cast<int>(i);
+    e.f = f[i];
+    e.feasible = feasible[i];
+    const HistoryEntry* before = h.entries.empty() ? nullptr : &h.entries.back();
+    e.any_feasible = e.feasible || (before != nullptr && before->any_feasible);
+    e.best_feasible_f = before != nullptr && before->any_feasible ? before->best_feasible_f : 0.0;
+    if (e.feasible && (!(before != nullptr && before->any_feasible) || e.f < e.best_feasible_f))
+      e.best_feasible_f = e.f;
+    h.entries.push_back(std::move(e));
+  }
+  return h;
+}
+
 double Median(std::vector<double> values) {
   if (values.empty()) throw Error("Median of no values");
   std::sort(values.begin(), values.end());

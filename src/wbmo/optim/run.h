@@ -59,6 +59,11 @@ nlohmann::json ResultJson(const Problem& problem, const RunSpec& spec, const Run
 void WriteRunFiles(const std::filesystem::path& dir, const Problem& problem, const RunSpec& spec,
                    const RunRecord& run);
 
+// A History from the f and feasibility of each evaluation, in order (e.g. a campaign unit's
+// record, whose history keeps them): index, f, feasible, any_feasible and best_feasible_f as
+// the optimizers record them; no x and no g. Throws wbmo::Error when the sizes differ.
+History HistoryOf(const std::vector<double>& f, const std::vector<bool>& feasible);
+
 // Over several runs (seeds) of one problem with known optimum f_opt.
 struct RunsSummary {
   int runs = 0;
