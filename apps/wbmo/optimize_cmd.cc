@@ -1,25 +1,35 @@
 // wbmo optimize: one constrained optimizer on one problem (or N seeds of it).
 //   wbmo optimize --problem g06 --algorithm ccmaes|cobyla|ags|isres|<NLopt name>
-//                 --budget K --seed S [--runs N] [--start feasible|infeasible] [--out dir]
-//                 [--initial-step s] [--sigma-tol t] [--feasibility-tol t] [--xtol-rel t]
-//                 [--ftol-rel t] [--rel-tol 1e-4] [--no-progress] [--json]
+//                 --budget K --seed S [--runs N] [--jobs J] [--start feasible|infeasible]
+//                 [--out dir] [--initial-step s] [--sigma-tol t] [--feasibility-tol t]
+//                 [--xtol-rel t] [--ftol-rel t] [--rel-tol 1e-4] [--no-progress] [--json]
 // One run: prints the Result; --out writes out/result.json and out/history.csv.
-// --runs N (seeds S..S+N-1): success rate (F* within --rel-tol of the known optimum), median
-// evaluations to get there, median final F*; --out writes out/seed_<S>/{result.json,history.csv}
-// and out/summary.json.
-// A progress bar with ETA goes to stderr when stderr is a terminal.
+// --runs N (seeds S..S+N-1): a campaign (bench::RunCampaign) of one set x one algorithm x N
+// seeds on J threads, then, from its unit records, the success rate (F* within --rel-tol of the
+// known optimum), median evaluations to get there, median final F*. --out is the campaign
+// folder (campaign.json, units/<set>/<algorithm>/seed-<S>.json, results.json, table.md,
+// table.csv, log.jsonl) with summary.json; the same command again resumes (finished seeds are
+// kept), another one is refused. Without --out the campaign runs in a temporary folder,
+// removed afterwards.
+// The campaign's progress bar (bench/progress.h) goes to stderr when stderr is a terminal.
 //
-// Problems: the known test problems of optim/test_problems.h (--problem), or the lift-box
+// Problems: the known test problems of optim/test_problems.h (--problem, through
+// bench::TestProblemSource: set "feasible" or "infeasible" by --start), or the lift-box
 // roll-out of one initial set (--config configs/lift_box.yaml --set r_all, through
 // bench::LiftBoxSource: 10 weights of Eq. 14, margins stand/grasp/return/qp).
 //   wbmo optimize --config configs/lift_box.yaml --set r_all --algorithm cobyla --budget 500
+#include <stdlib.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,7 +38,12 @@
 #include <fmt/format.h>
 
 #include "command.h"
+#include "wbmo/bench/campaign.h"
 #include "wbmo/bench/config.h"
+#include "wbmo/bench/progress.h"
+#include "wbmo/bench/report.h"
+#include "wbmo/bench/store.h"
+#include "wbmo/bench/test_problem_source.h"
 #include "wbmo/common/error.h"
 #include "wbmo/optim/run.h"
 #include "wbmo/optim/test_problems.h"
@@ -37,6 +52,7 @@ namespace wbmo::app {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 // Upper bounds of the counts (issue #12: a count without one can run forever).
 constexpr long kMaxBudget = 10000000;
@@ -50,6 +66,7 @@ struct OptimizeOptions {
   int budget = 500;
   std::uint64_t seed = 1;
   int runs = 1;
+  int jobs = 0;
   std::string start = "feasible";
   std::string out;
   std::optional<double> initial_step;
@@ -62,101 +79,72 @@ struct OptimizeOptions {
   bool json = false;
 };
 
-// What a run optimizes: a fresh Problem instance, the start point, its label and, for known
-// problems, the optimum.
+// One set of another source: the campaign of `wbmo optimize --runs` (its table, progress line
+// and units hold that set only). The set is part of the fingerprint: a campaign folder of
+// another set is refused, not mixed.
+class OneSetSource : public bench::ProblemSource {
+ public:
+  OneSetSource(std::unique_ptr<bench::ProblemSource> source, std::string set)
+      : source_(std::move(source)), set_(std::move(set)) {
+    (void)source_->StartPoint(set_);  // throws for an unknown set
+  }
+  std::string name() const override { return source_->name(); }
+  std::vector<std::string> SetNames() const override { return {set_}; }
+  Vec StartPoint(const std::string& set) const override { return source_->StartPoint(Known(set)); }
+  std::unique_ptr<optim::Problem> MakeProblem(const std::string& set) const override {
+    return source_->MakeProblem(Known(set));
+  }
+  std::string Fingerprint() const override { return source_->Fingerprint() + "\nset " + set_; }
+  json Versions() const override { return source_->Versions(); }
+  void WriteArtifacts(const json& units, const bench::CampaignSpec& spec, const fs::path& out,
+                      bool videos) const override {
+    source_->WriteArtifacts(units, spec, out, videos);
+  }
+
+ private:
+  const std::string& Known(const std::string& set) const {
+    if (set != set_)
+      throw Error(fmt::format("internal: set '{}' of a campaign of '{}'", set, set_));
+    return set_;
+  }
+  std::unique_ptr<bench::ProblemSource> source_;
+  std::string set_;
+};
+
+// What optimize runs: the source of its one set, the label of the start point in a single
+// run's result ("<start>_start" for a known problem, the set for the lift box) and, for a
+// known problem, the optimum.
 struct ProblemChoice {
-  std::unique_ptr<optim::Problem> problem;
-  Vec x0;
+  std::unique_ptr<OneSetSource> source;
   std::string set;
+  std::string label;
   std::optional<double> f_opt;
 };
 
 ProblemChoice MakeProblemChoice(const OptimizeOptions& o) {
+  ProblemChoice c;
   if (!o.config.empty()) {
     if (o.set.empty()) Fail({"", 0, "--set"}, "required with --config (an initial set: r_all...)");
-    // Loaded once (retargeting and ProMP fits), then one Problem (work memory) per run.
-    static std::unique_ptr<bench::ProblemSource> source;
-    if (!source) source = bench::LoadLiftBoxSource(o.config, nullptr);
-    ProblemChoice c;
-    c.problem = source->MakeProblem(o.set);
-    c.x0 = source->StartPoint(o.set);
-    c.set = o.set;
+    c.set = c.label = o.set;
+    c.source = std::make_unique<OneSetSource>(bench::LoadLiftBoxSource(o.config, nullptr), o.set);
     return c;
   }
-  auto p = optim::MakeTestProblem(o.problem);
-  ProblemChoice c;
-  if (o.start == "feasible") {
-    c.x0 = p->x_feasible();
-  } else if (o.start == "infeasible") {
-    if (p->x_infeasible().size() == 0)
-      Fail({"", 0, "--start"}, "problem '{}' has bounds only: no infeasible start point",
-           o.problem);
-    c.x0 = p->x_infeasible();
-  } else {
+  auto source = std::make_unique<bench::TestProblemSource>(o.problem);  // unknown names throw
+  if (o.start != "feasible" && o.start != "infeasible")
     Fail({"", 0, "--start"}, "expected feasible or infeasible, got '{}'", o.start);
-  }
-  c.set = o.start + "_start";
-  c.f_opt = p->f_opt();
-  c.problem = std::move(p);
+  const auto sets = source->SetNames();
+  if (std::find(sets.begin(), sets.end(), o.start) == sets.end())
+    Fail({"", 0, "--start"}, "problem '{}' has bounds only: no infeasible start point", o.problem);
+  c.set = o.start;
+  c.label = o.start + "_start";
+  c.f_opt = optim::MakeTestProblem(o.problem)->f_opt();
+  c.source = std::make_unique<OneSetSource>(std::move(source), o.start);
   return c;
 }
 
-// Single-line progress bar on a terminal: evaluations done, best feasible f, ETA.
-class ProgressBar {
- public:
-  ProgressBar(bool enabled, long long total) : enabled_(enabled), total_(total) {}
-
-  void Update(long long done, const std::string& label, bool any_feasible, double best) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total_ && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double frac = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
-    const int width = 30;
-    const int filled = static_cast<int>(frac * width);
-    std::string bar(filled, '#');
-    bar += std::string(width - filled, '.');
-    const double eta = done > 0 ? elapsed * (total_ - done) / done : 0.0;
-    std::fprintf(stderr, "\r[%s] %lld/%lld %s  best %s  elapsed %s  ETA %s   ", bar.c_str(), done,
-                 total_, label.c_str(), any_feasible ? fmt::format("{:.6g}", best).c_str() : "-",
-                 Duration(elapsed).c_str(), Duration(eta).c_str());
-    std::fflush(stderr);
-    drawn_ = true;
-  }
-
-  void Finish() {
-    if (drawn_) std::fprintf(stderr, "\n");
-    drawn_ = false;
-  }
-
- private:
-  static std::string Duration(double s) {
-    const long t = static_cast<long>(s + 0.5);
-    return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
-                     : fmt::format("{}:{:02}", t / 60, t % 60);
-  }
-
-  bool enabled_;
-  long long total_;
-  bool drawn_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-};
-
-optim::RunSpec MakeSpec(const OptimizeOptions& o, const ProblemChoice& c, std::uint64_t seed) {
-  optim::RunSpec spec;
-  spec.algorithm = o.algorithm;
-  spec.x0 = c.x0;
-  spec.set = c.set;
-  spec.options.budget = o.budget;
-  spec.options.seed = seed;
-  spec.options.initial_step = o.initial_step;
-  if (o.sigma_tol) spec.options.sigma_tolerance = *o.sigma_tol;
-  spec.options.feasibility_tolerance = o.feasibility_tol;
-  spec.options.xtol_rel = o.xtol_rel;
-  spec.options.ftol_rel = o.ftol_rel;
-  return spec;
+// Progress on stderr: the campaign's bar on a terminal unless --no-progress, else nothing.
+int ProgressCode(const OptimizeOptions& o) {
+  return !o.no_progress && isatty(fileno(stderr)) ? 1 : -2;
 }
 
 std::string Fmt(double v) { return fmt::format("{:.10g}", v); }
@@ -187,99 +175,231 @@ void PrintResult(const optim::Problem& p, const optim::RunSpec& spec, const opti
   std::cout << "  best x: " << xs << "\n";
 }
 
+// ---- One run: optim::RunOptimizer, result.json and history.csv -----------------------------
+
+void RunOnce(const OptimizeOptions& o, const ProblemChoice& c) {
+  const std::unique_ptr<optim::Problem> problem = c.source->MakeProblem(c.set);
+  optim::RunSpec spec;
+  spec.algorithm = o.algorithm;
+  spec.x0 = c.source->StartPoint(c.set);
+  spec.set = c.label;
+  spec.options.budget = o.budget;
+  spec.options.seed = o.seed;
+  spec.options.initial_step = o.initial_step;
+  if (o.sigma_tol) spec.options.sigma_tolerance = *o.sigma_tol;
+  spec.options.feasibility_tolerance = o.feasibility_tol;
+  spec.options.xtol_rel = o.xtol_rel;
+  spec.options.ftol_rel = o.ftol_rel;
+  // The campaign's progress display for one unit: evaluations so far and the best feasible f.
+  const int mode = ProgressCode(o);
+  bench::Progress bar(mode == 1 ? bench::ProgressMode::kBar : bench::ProgressMode::kQuiet, stderr,
+                      0.0, {c.set}, 1, 0, o.budget);
+  spec.options.on_evaluation = [&](const optim::HistoryEntry& e, int) {
+    bar.AddEvaluations(1);
+    if (e.any_feasible) bar.Known(c.set, e.best_feasible_f);
+    bar.Tick();
+  };
+  const optim::RunRecord run = optim::RunOptimizer(*problem, spec);
+  bar.UnitDone(c.set, o.budget, run.result.evaluations, true, NAN);
+  bar.Finish();
+  if (run.result.status == optim::Status::kInvalidProblem)
+    Fail({"", 0, "--problem"}, "{}", run.result.reason);
+
+  std::optional<int> evals_to_opt;
+  if (c.f_opt)
+    if (const int idx = run.history.FirstIndexWithin(*c.f_opt, o.rel_tol); idx >= 0)
+      evals_to_opt = idx + 1;
+  if (!o.out.empty()) optim::WriteRunFiles(o.out, *problem, spec, run);
+  if (o.json) {
+    json j = optim::ResultJson(*problem, spec, run);
+    j["evaluations_to_optimum"] = evals_to_opt ? json(*evals_to_opt) : nullptr;
+    if (!o.out.empty()) j["out"] = o.out;
+    PrintJson(j);
+    return;
+  }
+  PrintResult(*problem, spec, run, evals_to_opt, o.rel_tol);
+  if (!o.out.empty())
+    std::cout << fmt::format("  wrote {}/result.json and {}/history.csv\n", o.out, o.out);
+}
+
+// ---- N seeds: a campaign of one set and one algorithm ---------------------------------------
+
+bench::CampaignSpec MakeCampaignSpec(const OptimizeOptions& o, const ProblemChoice& c,
+                                     const std::string& algorithm) {
+  bench::AlgorithmSpec a;
+  a.name = o.algorithm;
+  a.label = algorithm;
+  a.budget = o.budget;
+  a.runs = o.runs;
+  a.first_seed = o.seed;
+  a.initial_step = o.initial_step;
+  a.xtol_rel = o.xtol_rel;
+  a.ftol_rel = o.ftol_rel;
+  a.sigma_tolerance = o.sigma_tol;
+  bench::CampaignSpec spec;
+  spec.algorithms = {a};
+  spec.feasibility_tolerance = o.feasibility_tol;
+  spec.convergence_set = spec.trajectory_set = c.set;  // the lift box's artifacts: this set
+  return spec;
+}
+
+// The campaign's folder: --out, or a fresh temporary one, removed at destruction.
+class CampaignFolder {
+ public:
+  explicit CampaignFolder(const std::string& out) : path_(out) {
+    if (!out.empty()) return;
+    std::string name = (fs::temp_directory_path() / "wbmo-optimize-XXXXXX").string();
+    if (::mkdtemp(name.data()) == nullptr)
+      Fail({name, 0, ""}, "cannot create a temporary folder: {}", std::strerror(errno));
+    path_ = name;
+    temporary_ = true;
+  }
+  ~CampaignFolder() {
+    std::error_code ec;
+    if (temporary_) fs::remove_all(path_, ec);
+  }
+  CampaignFolder(const CampaignFolder&) = delete;
+  CampaignFolder& operator=(const CampaignFolder&) = delete;
+
+  const fs::path& path() const { return path_; }
+  bool temporary() const { return temporary_; }
+
+ private:
+  fs::path path_;
+  bool temporary_ = false;
+};
+
+// The finished records (with histories) of every unit, in seed order, read back through the
+// store (schema and config hash checked).
+std::vector<json> LoadRecords(const fs::path& out, const std::string& hash,
+                              const bench::ProblemSource& source, const bench::CampaignSpec& spec) {
+  const bench::UnitStore store(out, hash, bench::ReadJsonFile(out / "campaign.json"));
+  std::vector<json> records;
+  for (const bench::Unit& u : bench::MakeUnits(spec, source.SetNames())) {
+    auto record = store.Load(u);
+    if (!record) throw Error(fmt::format("internal: unit {} did not finish", u.Id()));
+    records.push_back(std::move(*record));
+  }
+  return records;
+}
+
+// A unit record as optim::SummarizeRuns sees a run: whether it ended feasible, its F*, and
+// the f and feasibility of every evaluation (the record's history).
+optim::RunRecord RunOfRecord(const json& record) {
+  optim::RunRecord run;
+  run.result.feasible = record.at("feasible_end").get<bool>();
+  const json& f_star = record.at("F_star");
+  run.result.best_f =
+      f_star.is_number() ? f_star.get<double>() : std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> f;
+  std::vector<bool> feasible;
+  for (const json& v : record.at("history").at("f"))
+    f.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN());
+  for (const json& v : record.at("history").at("feasible")) feasible.push_back(v.get<int>() != 0);
+  run.history = optim::HistoryOf(f, feasible);
+  return run;
+}
+
+// summary.json without "runs_detail": the success rate and medians over the records.
+json SummaryJson(const OptimizeOptions& o, const std::string& algorithm,
+                 std::optional<double> f_opt, const std::vector<optim::RunRecord>& runs) {
+  const optim::RunsSummary s = optim::SummarizeRuns(runs, f_opt.value_or(0.0), o.rel_tol);
+  return {{"problem", o.problem},
+          {"algorithm", algorithm},
+          {"start", o.start},
+          {"budget", o.budget},
+          {"seeds", {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1}},
+          {"rel_tol", o.rel_tol},
+          {"f_opt", f_opt ? json(*f_opt) : nullptr},
+          {"runs", s.runs},
+          {"successes", s.successes},
+          {"success_rate", static_cast<double>(s.successes) / s.runs},
+          {"median_evaluations_to_optimum",
+           s.median_evaluations ? json(*s.median_evaluations) : nullptr},
+          {"feasible_runs", s.feasible_runs},
+          {"median_final_f", s.feasible_runs ? json(s.median_final_f) : nullptr}};
+}
+
+void PrintSummary(const OptimizeOptions& o, const json& s, int finished_before) {
+  const std::string f_opt = s["f_opt"].is_number() ? Fmt(s["f_opt"].get<double>()) : "?";
+  const int runs = s["runs"].get<int>(), successes = s["successes"].get<int>();
+  const json& evals = s["median_evaluations_to_optimum"];
+  const json& final_f = s["median_final_f"];
+  std::cout << fmt::format("{} / {} ({} start), budget {}, seeds {}..{}\n", o.problem,
+                           s["algorithm"].get<std::string>(), o.start, o.budget, o.seed,
+                           o.seed + static_cast<std::uint64_t>(o.runs) - 1);
+  std::cout << fmt::format("  success (F* within {:g} of {}): {}/{} = {:.0f}%\n", o.rel_tol, f_opt,
+                           successes, runs, 100.0 * successes / runs);
+  std::cout << fmt::format(
+      "  median evaluations to the optimum: {}\n",
+      evals.is_number() ? fmt::format("{:g}", evals.get<double>()) : "- (no run got there)");
+  std::cout << fmt::format("  median final F*: {} ({} of {} runs feasible)\n",
+                           final_f.is_number() ? Fmt(final_f.get<double>()) : "-",
+                           s["feasible_runs"].get<int>(), runs);
+  if (o.out.empty()) return;
+  if (finished_before > 0)
+    std::cout << fmt::format("  resumed: {} of {} runs were finished before\n", finished_before,
+                             runs);
+  std::cout << fmt::format("  wrote {}/summary.json and the campaign (units/, results.json)\n",
+                           o.out);
+}
+
+void RunSeeds(const OptimizeOptions& o, const ProblemChoice& c, const std::string& algorithm) {
+  const bench::CampaignSpec spec = MakeCampaignSpec(o, c, algorithm);
+  const CampaignFolder folder(o.out);
+  bench::CampaignOptions co;
+  co.out = folder.path();
+  co.jobs = o.jobs;
+  co.config_file =
+      o.config.empty() ? fmt::format("wbmo optimize --problem {}", o.problem) : o.config;
+  co.versions = {{"wbmo", WBMO_VERSION}};
+  co.progress = ProgressCode(o);
+  co.write_report = !folder.temporary();
+  co.videos = false;
+  const bench::CampaignOutcome outcome = bench::RunCampaign(*c.source, spec, co);
+
+  const std::vector<json> records =
+      LoadRecords(folder.path(), outcome.config_hash, *c.source, spec);
+  std::vector<optim::RunRecord> runs;
+  json per_run = json::array();
+  for (const json& record : records) {
+    if (record.at("status") == optim::StatusName(optim::Status::kInvalidProblem))
+      Fail({"", 0, "--problem"}, "{}", record.at("reason").get<std::string>());
+    runs.push_back(RunOfRecord(record));
+    std::optional<int> evals_to_opt;
+    if (c.f_opt)
+      if (const int idx = runs.back().history.FirstIndexWithin(*c.f_opt, o.rel_tol); idx >= 0)
+        evals_to_opt = idx + 1;
+    json detail = bench::WithoutHistory(record);
+    detail["evaluations_to_optimum"] = evals_to_opt ? json(*evals_to_opt) : nullptr;
+    per_run.push_back(std::move(detail));
+  }
+  json summary = SummaryJson(o, algorithm, c.f_opt, runs);
+  if (!o.out.empty()) {
+    json file = summary;
+    file["runs_detail"] = per_run;
+    bench::WriteFileAtomically(fs::path(o.out) / "summary.json", file.dump(2) + "\n");
+    summary["out"] = o.out;
+    summary["runs_finished_before"] = outcome.units_skipped;
+  }
+  if (o.json)
+    PrintJson(summary);
+  else
+    PrintSummary(o, summary, outcome.units_skipped);
+}
+
 void Run(const OptimizeOptions& o) {
   if (o.problem.empty() == o.config.empty())
     Fail({"", 0, "--problem"},
          "give either --problem (a known test problem, e.g. g06) or --config with --set");
-  (void)optim::MakeOptimizer(o.algorithm);  // unknown names fail before any work
+  // Unknown names fail before any work; Result::algorithm is the optimizer's own name.
+  const std::string algorithm = optim::MakeOptimizer(o.algorithm)->name();
   if (o.runs < 1) Fail({"", 0, "--runs"}, "expected at least 1, got {}", o.runs);
-  ProgressBar bar(!o.no_progress && isatty(fileno(stderr)),
-                  static_cast<long long>(o.runs) * o.budget);
-  std::vector<optim::RunRecord> runs;
-  std::optional<double> f_opt;
-  nlohmann::json per_run = nlohmann::json::array();
-  for (int k = 0; k < o.runs; ++k) {
-    ProblemChoice c = MakeProblemChoice(o);
-    f_opt = c.f_opt;
-    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
-    optim::RunSpec spec = MakeSpec(o, c, seed);
-    const long long before = static_cast<long long>(k) * o.budget;
-    const std::string label = o.runs > 1 ? fmt::format("(run {}/{})", k + 1, o.runs) : "evals";
-    spec.options.on_evaluation = [&](const optim::HistoryEntry& e, int) {
-      bar.Update(before + e.index + 1, label, e.any_feasible, e.best_feasible_f);
-    };
-    optim::RunRecord run = optim::RunOptimizer(*c.problem, spec);
-    if (run.result.status == optim::Status::kInvalidProblem) {
-      bar.Finish();
-      Fail({"", 0, "--problem"}, "{}", run.result.reason);
-    }
-    std::optional<int> evals_to_opt;
-    if (f_opt)
-      if (const int idx = run.history.FirstIndexWithin(*f_opt, o.rel_tol); idx >= 0)
-        evals_to_opt = idx + 1;
-    nlohmann::json j = optim::ResultJson(*c.problem, spec, run);
-    j["evaluations_to_optimum"] = evals_to_opt ? nlohmann::json(*evals_to_opt) : nullptr;
-    if (!o.out.empty()) {
-      const fs::path dir =
-          o.runs > 1 ? fs::path(o.out) / fmt::format("seed_{}", seed) : fs::path(o.out);
-      optim::WriteRunFiles(dir, *c.problem, spec, run);
-    }
-    if (o.runs == 1) {
-      bar.Finish();
-      if (o.json) {
-        if (!o.out.empty()) j["out"] = o.out;
-        PrintJson(j);
-      } else {
-        PrintResult(*c.problem, spec, run, evals_to_opt, o.rel_tol);
-        if (!o.out.empty())
-          std::cout << fmt::format("  wrote {}/result.json and {}/history.csv\n", o.out, o.out);
-      }
-      return;
-    }
-    per_run.push_back(j);
-    runs.push_back(std::move(run));
-  }
-  bar.Finish();
-
-  const optim::RunsSummary s = optim::SummarizeRuns(runs, f_opt.value_or(0.0), o.rel_tol);
-  nlohmann::json summary = {
-      {"problem", o.problem},
-      {"algorithm", runs.front().result.algorithm},
-      {"start", o.start},
-      {"budget", o.budget},
-      {"seeds", {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1}},
-      {"rel_tol", o.rel_tol},
-      {"f_opt", f_opt ? nlohmann::json(*f_opt) : nullptr},
-      {"runs", s.runs},
-      {"successes", s.successes},
-      {"success_rate", static_cast<double>(s.successes) / s.runs},
-      {"median_evaluations_to_optimum",
-       s.median_evaluations ? nlohmann::json(*s.median_evaluations) : nullptr},
-      {"feasible_runs", s.feasible_runs},
-      {"median_final_f", s.feasible_runs ? nlohmann::json(s.median_final_f) : nullptr}};
-  if (!o.out.empty()) {
-    nlohmann::json file = summary;
-    file["runs_detail"] = per_run;
-    const fs::path path = fs::path(o.out) / "summary.json";
-    std::ofstream(path) << file.dump(2) << "\n";
-    summary["out"] = o.out;
-  }
-  if (o.json) {
-    PrintJson(summary);
-    return;
-  }
-  std::cout << fmt::format("{} / {} ({} start), budget {}, seeds {}..{}\n", o.problem,
-                           runs.front().result.algorithm, o.start, o.budget, o.seed,
-                           o.seed + static_cast<std::uint64_t>(o.runs) - 1);
-  std::cout << fmt::format("  success (F* within {:g} of {}): {}/{} = {:.0f}%\n", o.rel_tol,
-                           f_opt ? Fmt(*f_opt) : "?", s.successes, s.runs,
-                           100.0 * s.successes / s.runs);
-  std::cout << fmt::format(
-      "  median evaluations to the optimum: {}\n",
-      s.median_evaluations ? fmt::format("{:g}", *s.median_evaluations) : "- (no run got there)");
-  std::cout << fmt::format("  median final F*: {} ({} of {} runs feasible)\n",
-                           s.feasible_runs ? Fmt(s.median_final_f) : "-", s.feasible_runs, s.runs);
-  if (!o.out.empty()) std::cout << fmt::format("  wrote {}/summary.json and seed_*/\n", o.out);
+  const ProblemChoice c = MakeProblemChoice(o);
+  if (o.runs == 1)
+    RunOnce(o, c);
+  else
+    RunSeeds(o, c, algorithm);
 }
 
 void AddOptimizeCommand(CLI::App& root) {
@@ -298,10 +418,14 @@ void AddOptimizeCommand(CLI::App& root) {
   cmd->add_option("--budget", o->budget, "evaluations K (the start point included)")
       ->check(IntegerIn(1, kMaxBudget));
   cmd->add_option("--seed", o->seed, "seed (first seed with --runs)");
-  cmd->add_option("--runs", o->runs, "number of seeds: seed, seed+1, ...")
+  cmd->add_option("--runs", o->runs, "number of seeds: seed, seed+1, ... (a campaign)")
       ->check(IntegerIn(1, kMaxRuns));
+  cmd->add_option("--jobs,-j", o->jobs, "with --runs: worker threads (default: all cores)")
+      ->check(IntegerIn(0, bench::kMaxJobs));
   cmd->add_option("--start", o->start, "feasible (default) or infeasible start point");
-  cmd->add_option("--out", o->out, "folder for result.json and history.csv");
+  cmd->add_option("--out", o->out,
+                  "folder for result.json and history.csv; with --runs the campaign folder "
+                  "(rerun to resume)");
   cmd->add_option("--initial-step", o->initial_step,
                   "initial step relative to each bound range (CMA-ES sigma_0, default 0.1; "
                   "NLopt default otherwise)")

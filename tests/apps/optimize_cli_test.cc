@@ -1,5 +1,6 @@
 // `wbmo optimize` on the known problems: one run with --out (result.json, history.csv),
-// --runs summary, --json, the infeasible-start refusal of the CMA-ES and bad input.
+// --runs summary (a campaign: --out is its folder, resumable; without --out nothing is left
+// behind), --json, the infeasible-start refusal of the CMA-ES and bad input.
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -34,8 +35,8 @@ TEST(OptimizeCli, OneRunWritesResultAndHistory) {
   EXPECT_NEAR(j["F_star"].get<double>(), -6961.81387558015, 0.7);
   const auto file = nlohmann::json::parse(ReadFile(out + "/result.json"));
   for (const char* key : {"problem", "set", "algorithm", "seed", "F_initial", "F_star", "I",
-                          "feasible_end", "status", "evaluations", "infeasible_evaluations", "best_weights",
-                          "initial_weights", "best_margins", "versions"})
+                          "feasible_end", "status", "evaluations", "infeasible_evaluations",
+                          "best_weights", "initial_weights", "best_margins", "versions"})
     EXPECT_TRUE(file.contains(key)) << key;
   EXPECT_EQ(file["evaluations"], 1500);
   const std::string csv = ReadFile(out + "/history.csv");
@@ -48,9 +49,19 @@ TEST(OptimizeCli, OneRunWritesResultAndHistory) {
 }
 
 TEST(OptimizeCli, RunsSummary) {
-  const CliRun r = Optimize("--problem tr2 --algorithm ccmaes --budget 1000 --runs 5 --json");
+  // The campaign runs in a temporary folder, removed afterwards.
+  const auto tmp = wbmo::test::ScratchDir("optimize_tmp");
+  const CliRun r = wbmo::test::RunWbmo(
+      "optimize --problem tr2 --algorithm ccmaes --budget 1000 --runs 5 --jobs 2 --json",
+      "TMPDIR=" + wbmo::test::Quote(tmp.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(tmp));
   const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"problem", "algorithm", "start", "budget", "seeds", "rel_tol", "f_opt", "runs", "successes",
+        "success_rate", "median_evaluations_to_optimum", "feasible_runs", "median_final_f"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["seeds"], nlohmann::json::parse("[1, 5]"));
   EXPECT_EQ(j["runs"], 5);
   EXPECT_EQ(j["successes"], 5);
   EXPECT_GT(j["median_evaluations_to_optimum"].get<double>(), 10);
@@ -58,6 +69,50 @@ TEST(OptimizeCli, RunsSummary) {
   const CliRun text = Optimize("--problem tr2 --algorithm cobyla --budget 300 --runs 2");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("median evaluations to the optimum"));
+}
+
+// --runs with --out: a campaign folder (units/, results.json) and summary.json, whose runs are
+// the single runs of their seeds; the same command resumes a killed campaign; another
+// command is refused rather than mixed in.
+TEST(OptimizeCli, RunsWithOutAreAResumableCampaign) {
+  const std::string out = (wbmo::test::ScratchDir("optimize_runs") / "out").string();
+  const std::string args = "--problem g06 --algorithm ccmaes --budget 1500 --seed 2 --runs 3 ";
+  const CliRun r = Optimize(args + "--out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["runs"], 3);
+  EXPECT_EQ(j["runs_finished_before"], 0);
+  for (const char* file :
+       {"campaign.json", "results.json", "table.md", "summary.json",
+        "units/feasible/ccmaes/seed-2.json", "units/feasible/ccmaes/seed-4.json"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  const auto summary = nlohmann::json::parse(ReadFile(out + "/summary.json"));
+  ASSERT_EQ(summary["runs_detail"].size(), 3u);
+  EXPECT_EQ(summary["median_final_f"], j["median_final_f"]);
+
+  // The second seed's record is the single run of seed 3.
+  const nlohmann::json& detail = summary["runs_detail"][1];
+  EXPECT_EQ(detail["seed"], 3);
+  EXPECT_FALSE(detail.contains("history"));
+  const auto single = nlohmann::json::parse(
+      Optimize("--problem g06 --algorithm ccmaes --budget 1500 --seed 3 --json").out);
+  for (const char* key : {"F_star", "F_initial", "evaluations", "infeasible_evaluations",
+                          "evaluations_to_optimum", "best_weights", "status"})
+    EXPECT_EQ(detail[key], single[key]) << key;
+
+  // Killed after two seeds: the rerun runs the third only, with the same summary.
+  std::filesystem::remove(out + "/units/feasible/ccmaes/seed-3.json");
+  const CliRun again = Optimize(args + "--out '" + out + "' --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  auto k = nlohmann::json::parse(again.out);
+  EXPECT_EQ(k["runs_finished_before"], 2);
+  for (const char* key : {"successes", "median_evaluations_to_optimum", "median_final_f"})
+    EXPECT_EQ(k[key], j[key]) << key;
+
+  const CliRun other = Optimize(
+      "--problem g06 --algorithm ccmaes --budget 1000 --seed 2 --runs 3 --out '" + out + "'");
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_THAT(other.err, HasSubstr("config hash"));
 }
 
 TEST(OptimizeCli, CmaesRefusesInfeasibleStartAndCobylaDoesNot) {
