@@ -205,19 +205,22 @@ std::string ValueAfter(const std::string& line, const std::string& key) {
   return v.substr(b, e - b + 1);
 }
 
-}  // namespace
+// A parsed HIERARCHY: the joints, parents before children, and the length of a frame line.
+struct Hierarchy {
+  std::vector<BvhJoint> joints;
+  int values_per_frame = 0;
+};
 
-Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) {
-  std::ifstream in(file);
-  if (!in) Fail({file.string(), 0, ""}, "cannot open file");
-  Lexer lex(in, file.string());
-
+// HIERARCHY, one ROOT and the MOTION keyword; each joint's first value in a frame line;
+// joint names unique.
+Hierarchy ReadHierarchy(Lexer& lex) {
+  Hierarchy h;
+  std::vector<BvhJoint>& joints = h.joints;
   Tok t = lex.Next();
   if (t.text != "HIERARCHY")
     FailAt(lex, t.line,
            t.text.empty() ? "empty file: expected HIERARCHY"
                           : "expected HIERARCHY, got '" + t.text + "'");
-  std::vector<BvhJoint> joints;
   t = Require(lex, "ROOT");
   if (t.text != "ROOT") FailAt(lex, t.line, fmt::format("expected ROOT, got '{}'", t.text));
   const Tok root_name = Require(lex, "the root joint name");
@@ -228,71 +231,109 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
     FailAt(lex, t.line,
            t.text.empty() ? "no MOTION section (truncated?)"
                           : fmt::format("expected MOTION, got '{}'", t.text));
-  int values_per_frame = 0;
   for (auto& j : joints) {
-    j.first_value = values_per_frame;
-    values_per_frame += static_cast<int>(j.channels.size());
+    j.first_value = h.values_per_frame;
+    h.values_per_frame += static_cast<int>(j.channels.size());
   }
   for (std::size_t a = 0; a < joints.size(); ++a)
     for (std::size_t b = a + 1; b < joints.size(); ++b)
       if (joints[a].name == joints[b].name)
         FailAt(lex, joints[b].line, fmt::format("duplicate joint name '{}'", joints[b].name));
+  return h;
+}
 
-  // Frames: N / Frame Time: dt.
-  std::string line;
-  int lineno = lex.line();
-  auto next_line = [&]() -> bool {
-    while (std::getline(in, line)) {
-      ++lineno;
-      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+// The non-blank lines after MOTION, numbered on from the lexer's last line.
+class MotionLines {
+ public:
+  explicit MotionLines(Lexer& lex) : in_(lex.stream()), lineno_(lex.line()) {}
+  // Next non-blank line into line(); false at end of file.
+  bool Next() {
+    while (std::getline(in_, line_)) {
+      ++lineno_;
+      if (line_.find_first_not_of(" \t\r") != std::string::npos) return true;
     }
     return false;
-  };
-  if (!next_line() || line.find("Frames:") == std::string::npos)
-    FailAt(lex, lineno, "expected 'Frames: <count>' after MOTION");
-  const int frames_line = lineno;
-  const std::string nstr = ValueAfter(line, "Frames:");
+  }
+  const std::string& line() const { return line_; }
+  int lineno() const { return lineno_; }
+
+ private:
+  std::istream& in_;
+  std::string line_;
+  int lineno_;
+};
+
+// "Frames: N" and "Frame Time: dt".
+struct MotionHeader {
+  long frames = 0;
+  int frames_line = 0;  // line of "Frames:"
+  double dt = 0.0;      // s
+};
+
+// Reads and checks "Frames: N" and "Frame Time: dt" after MOTION.
+MotionHeader ReadMotionHeader(const Lexer& lex, MotionLines* lines) {
+  MotionHeader header;
+  if (!lines->Next() || lines->line().find("Frames:") == std::string::npos)
+    FailAt(lex, lines->lineno(), "expected 'Frames: <count>' after MOTION");
+  header.frames_line = lines->lineno();
+  const std::string nstr = ValueAfter(lines->line(), "Frames:");
   char* end = nullptr;
-  const long nframes = std::strtol(nstr.c_str(), &end, 10);
-  if (nstr.empty() || *end != '\0' || nframes <= 0 || nframes > kMaxBvhFrames)
+  header.frames = std::strtol(nstr.c_str(), &end, 10);
+  if (nstr.empty() || *end != '\0' || header.frames <= 0 || header.frames > kMaxBvhFrames)
     FailAt(
-        lex, lineno,
+        lex, lines->lineno(),
         fmt::format("Frames: expected a positive integer up to {}, got '{}'", kMaxBvhFrames, nstr));
-  if (!next_line() || line.find("Frame Time:") == std::string::npos)
-    FailAt(lex, lineno, "expected 'Frame Time: <seconds>' after Frames");
-  const std::string dts = ValueAfter(line, "Frame Time:");
-  const double dt = std::strtod(dts.c_str(), &end);
+  if (!lines->Next() || lines->line().find("Frame Time:") == std::string::npos)
+    FailAt(lex, lines->lineno(), "expected 'Frame Time: <seconds>' after Frames");
+  const std::string dts = ValueAfter(lines->line(), "Frame Time:");
+  header.dt = std::strtod(dts.c_str(), &end);
   const double min_dt = 1.0 / kMaxFrameRate;
-  if (dts.empty() || *end != '\0' || !(dt >= min_dt && dt <= 1.0))
-    FailAt(lex, lineno,
+  if (dts.empty() || *end != '\0' || !(header.dt >= min_dt && header.dt <= 1.0))
+    FailAt(lex, lines->lineno(),
            fmt::format("Frame Time: expected a positive number of seconds in [{:g}, 1] (at most "
                        "{:g} frames/s, at least 1), got '{}'",
                        min_dt, kMaxFrameRate, dts));
+  return header;
+}
 
+// The frame lines' values, frame after frame, and the line of each frame.
+struct Frames {
+  std::vector<double> values;  // values_per_frame per frame
+  std::vector<int> lines;
+};
+
+// Reads exactly header.frames frame lines, each with one finite value per channel and its
+// rotations within +-kMaxBvhAngle.
+Frames ReadFrames(const Lexer& lex, const Hierarchy& h, const MotionHeader& header,
+                  MotionLines* lines) {
+  const std::vector<BvhJoint>& joints = h.joints;
+  const long nframes = header.frames;
   // Joint and channel of each value of a frame line (for the range checks).
   std::vector<std::pair<int, Channel>> value_channel;
   for (std::size_t j = 0; j < joints.size(); ++j)
     for (Channel c : joints[j].channels) value_channel.emplace_back(static_cast<int>(j), c);
 
-  std::vector<double> values;
-  values.reserve(static_cast<std::size_t>(std::min(nframes, 100000L)) * values_per_frame);
-  std::vector<int> frame_lines;
+  Frames frames;
+  std::vector<double>& values = frames.values;
+  values.reserve(static_cast<std::size_t>(std::min(nframes, 100000L)) * h.values_per_frame);
   long read = 0;
-  while (next_line()) {
+  while (lines->Next()) {
+    const int lineno = lines->lineno();
     if (read == nframes)
-      FailAt(lex, lineno,
-             fmt::format("more frame lines than 'Frames: {}' (line {})", nframes, frames_line));
+      FailAt(
+          lex, lineno,
+          fmt::format("more frame lines than 'Frames: {}' (line {})", nframes, header.frames_line));
     const std::size_t before = values.size();
-    const NumberParse r = ParseNumbers(line, &values);
+    const NumberParse r = ParseNumbers(lines->line(), &values);
     if (!r.ok)
       FailAt(lex, lineno,
              fmt::format("frame {}: value {} is {} ('{}')", read + 1, r.bad_index + 1,
                          r.not_finite ? "not finite" : "not a number", r.bad_token));
     const std::size_t n = values.size() - before;
-    if (n != static_cast<std::size_t>(values_per_frame))
+    if (n != static_cast<std::size_t>(h.values_per_frame))
       FailAt(lex, lineno,
              fmt::format("frame {}: expected {} values (one per channel), got {}", read + 1,
-                         values_per_frame, n));
+                         h.values_per_frame, n));
     for (std::size_t k = 0; k < n; ++k) {
       const auto [j, c] = value_channel[k];
       const double x = values[before + k];
@@ -301,14 +342,20 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
                fmt::format("frame {}: value {} ({} {}) is {:g} degrees, outside +-{:g} (10 turns)",
                            read + 1, k + 1, joints[j].name, ChannelName(c), x, kMaxBvhAngle));
     }
-    frame_lines.push_back(lineno);
+    frames.lines.push_back(lineno);
     ++read;
   }
   if (read < nframes)
-    FailAt(lex, lineno,
+    FailAt(lex, lines->lineno(),
            fmt::format("file ends after {} of the {} frames announced at line {} (truncated?)",
-                       read, nframes, frames_line));
+                       read, nframes, header.frames_line));
+  return frames;
+}
 
+// A recording of the file with its frame rate and one segment per joint, its skeleton
+// detected; no frames yet.
+Recording StartRecording(const std::filesystem::path& file, const std::vector<BvhJoint>& joints,
+                         double dt) {
   Recording rec;
   rec.source = file;
   rec.format = "bvh";
@@ -323,12 +370,25 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
     rec.segments.push_back(s);
   }
   rec.skeleton = DetectSkeleton(rec);
-  const bool cmu = rec.skeleton == "cmu31";
+  return rec;
+}
 
-  const double scale = options.scale > 0.0 ? options.scale : (cmu ? kCmuUnit : 1.0);
+// From the file's units and axes to wbmo's: p_W = scale * (C * p_file).
+struct Conversion {
+  double scale = 1.0;  // m per file unit
+  Mat3 C;              // file axes -> wbmo axes
+  int first = 0;       // frames dropped at the start (0 or 1)
+};
+
+// What the options (and, for their automatic values, the CMU skeleton) ask for.
+Conversion ResolveConversion(const std::filesystem::path& file, const BvhOptions& options,
+                             bool cmu) {
+  Conversion conv;
+  conv.scale = options.scale > 0.0 ? options.scale : (cmu ? kCmuUnit : 1.0);
   if (options.scale < 0.0 || !std::isfinite(options.scale))
     Fail({file.string(), 0, "scale"}, "scale must be positive, got {}", options.scale);
-  Mat3 C = Mat3::Identity();
+  Mat3& C = conv.C;
+  C = Mat3::Identity();
   if (options.up_axis == "Y" || options.up_axis == "y" || options.up_axis == "auto") {
     C << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // (x, y, z)_file -> (z, x, y)
   } else if (options.up_axis != "Z" && options.up_axis != "z") {
@@ -336,42 +396,56 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
   }
   const bool drop = options.drop_first_frame == BvhOptions::DropFirst::kYes ||
                     (options.drop_first_frame == BvhOptions::DropFirst::kAuto && cmu);
-  const int first = drop ? 1 : 0;
-  const int F = static_cast<int>(nframes) - first;
-  if (F <= 0) FailAt(lex, frames_line, "no frame left after dropping the first (T-pose) frame");
+  conv.first = drop ? 1 : 0;
+  return conv;
+}
 
-  for (std::size_t j = 0; j < joints.size(); ++j)
-    if (joints[j].has_end)
-      rec.segments[j].points.push_back({"end", scale * (C * joints[j].end_offset)});
+// Local rotation and origin of a joint from its OFFSET and its channels' values `v` (one frame).
+void ComputeLocalTransform(const BvhJoint& bj, const double* v, Mat3* R_out, Vec3* tr_out) {
+  Mat3 R = Mat3::Identity();
+  Vec3 tr = bj.offset;
+  for (std::size_t c = 0; c < bj.channels.size(); ++c) {
+    const double x = v[bj.first_value + c];
+    switch (bj.channels[c]) {
+      case Channel::kXpos:
+        tr.x() += x;
+        break;
+      case Channel::kYpos:
+        tr.y() += x;
+        break;
+      case Channel::kZpos:
+        tr.z() += x;
+        break;
+      default:
+        R = R * AxisRotation(bj.channels[c], x);
+    }
+  }
+  *R_out = R;
+  *tr_out = tr;
+}
 
+// Forward kinematics of every frame into rec's positions and orientations (F kept frames);
+// every frame, the dropped one too, is checked against kMaxDistance.
+void ComputePoses(const Lexer& lex, const Hierarchy& h, const Frames& frames,
+                  const Conversion& conv, int F, Recording* rec) {
+  const std::vector<BvhJoint>& joints = h.joints;
+  const double scale = conv.scale;
+  const Mat3& C = conv.C;
+  const int first = conv.first;
   const int J = static_cast<int>(joints.size());
-  rec.position.assign(J, Eigen::Matrix3Xd(3, F));
-  rec.orientation.assign(J, Eigen::Matrix4Xd(4, F));
+  rec->position.assign(J, Eigen::Matrix3Xd(3, F));
+  rec->orientation.assign(J, Eigen::Matrix4Xd(4, F));
   std::vector<Mat3> Rg(J);
   std::vector<Vec3> pg(J);
-  // Every frame, the dropped one too, is checked; f < 0 is the dropped frame.
+  // f < 0 is the dropped frame.
   for (int f = -first; f < F; ++f) {
-    const double* v = values.data() + static_cast<std::size_t>(f + first) * values_per_frame;
+    const double* v =
+        frames.values.data() + static_cast<std::size_t>(f + first) * h.values_per_frame;
     for (int j = 0; j < J; ++j) {
       const BvhJoint& bj = joints[j];
-      Mat3 R = Mat3::Identity();
-      Vec3 tr = bj.offset;
-      for (std::size_t c = 0; c < bj.channels.size(); ++c) {
-        const double x = v[bj.first_value + c];
-        switch (bj.channels[c]) {
-          case Channel::kXpos:
-            tr.x() += x;
-            break;
-          case Channel::kYpos:
-            tr.y() += x;
-            break;
-          case Channel::kZpos:
-            tr.z() += x;
-            break;
-          default:
-            R = R * AxisRotation(bj.channels[c], x);
-        }
-      }
+      Mat3 R;
+      Vec3 tr;
+      ComputeLocalTransform(bj, v, &R, &tr);
       if (bj.parent < 0) {
         Rg[j] = R;
         pg[j] = tr;
@@ -382,16 +456,43 @@ Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) 
       const Vec3 p_W = scale * (C * pg[j]);
       const double distance = p_W.stableNorm();
       if (!(distance <= kMaxDistance))
-        FailAt(lex, frame_lines[static_cast<std::size_t>(f + first)],
+        FailAt(lex, frames.lines[static_cast<std::size_t>(f + first)],
                fmt::format("frame {}: joint '{}' is {:.3g} m from the origin (at most {:g} m; "
                            "check the values and the unit, --scale)",
                            f + first + 1, bj.name, distance, kMaxDistance));
       if (f < 0) continue;
-      rec.position[j].col(f) = p_W;
+      rec->position[j].col(f) = p_W;
       const Quat q(C * Rg[j] * C.transpose());
-      rec.orientation[j].col(f) << q.w(), q.x(), q.y(), q.z();
+      rec->orientation[j].col(f) << q.w(), q.x(), q.y(), q.z();
     }
   }
+}
+
+}  // namespace
+
+Recording ReadBvh(const std::filesystem::path& file, const BvhOptions& options) {
+  std::ifstream in(file);
+  if (!in) Fail({file.string(), 0, ""}, "cannot open file");
+  Lexer lex(in, file.string());
+
+  // The file: HIERARCHY, MOTION header and frame lines, each checked as it is read.
+  const Hierarchy h = ReadHierarchy(lex);
+  MotionLines lines(lex);
+  const MotionHeader header = ReadMotionHeader(lex, &lines);
+  const Frames frames = ReadFrames(lex, h, header, &lines);
+
+  // The recording's segments and skeleton, and the conversion the options ask for.
+  Recording rec = StartRecording(file, h.joints, header.dt);
+  const Conversion conv = ResolveConversion(file, options, rec.skeleton == "cmu31");
+  const int F = static_cast<int>(header.frames) - conv.first;
+  if (F <= 0)
+    FailAt(lex, header.frames_line, "no frame left after dropping the first (T-pose) frame");
+
+  // End Sites as points "end", then the poses of every kept frame.
+  for (std::size_t j = 0; j < h.joints.size(); ++j)
+    if (h.joints[j].has_end)
+      rec.segments[j].points.push_back({"end", conv.scale * (conv.C * h.joints[j].end_offset)});
+  ComputePoses(lex, h, frames, conv, F, &rec);
   ValidateRecording(rec);
   return rec;
 }
