@@ -39,7 +39,8 @@ const char* WarningName(int w) {
 // ---- Impl -------------------------------------------------------------------------------------
 
 struct Rollout::Impl {
-  explicit Impl(const robot::RobotModel& model) : model(model), m(model.mj()), data(model), kin(model) {
+  explicit Impl(const robot::RobotModel& model)
+      : model(model), m(model.mj()), data(model), kin(model) {
     const auto nj = static_cast<Eigen::Index>(model.joints().size());
     q_c.resize(model.nq());
     q_next.resize(model.nq());
@@ -73,7 +74,9 @@ struct Rollout::Impl {
   Vec tau_limit, tau_limit_sum;
   int warnings[mjNWARNING] = {};
   const control::ControllerConfig* controller_config = nullptr;
-  std::unique_ptr<control::Controller> controller;  // rebuilt for every Run
+  std::unique_ptr<control::Controller> controller;   // rebuilt for every Run
+  std::chrono::steady_clock::time_point wall_start;  // of the current Run
+  Stop stop;                                         // the observer's, fresh for every Run
 };
 
 Rollout::Rollout(const robot::RobotModel& model, const control::ControllerConfig& controller,
@@ -107,18 +110,26 @@ const robot::RobotModel& Rollout::model() const { return impl_->model; }
 control::Controller& Rollout::controller() { return *impl_->controller; }
 
 void Rollout::Run(ReferenceSource* references, Observer* observer, RolloutLog* log) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  Impl& I = *impl_;
-  const robot::RobotModel& model = I.model;
-  const mjModel* m = I.m;
-  mjData* d = I.data.mj();
+  impl_->wall_start = std::chrono::steady_clock::now();
+  impl_->stop = Stop();
+  // Log header and storage.
+  StartLog(log);
+  // Reset to home and settle; an instability while settling ends the roll-out.
+  if (!ResetAndSettle(observer, log)) return;
+  // A fresh controller at q_c(0), then the references' start.
+  StartController(references);
+  // The control ticks (rollout.h: 1. to 4.); an abort ends the roll-out.
+  for (int k = 0; k < planned_steps_; ++k)
+    if (!RunTick(k, references, observer, log)) return;
+  Finish(Outcome::kCompleted, "", planned_steps_, log);
+}
+
+// Log header and storage (reused: no allocation when the shape repeats).
+void Rollout::StartLog(RolloutLog* log) const {
+  const robot::RobotModel& model = impl_->model;
   const auto& joints = model.joints();
   const auto nj = static_cast<Eigen::Index>(joints.size());
-  const RolloutOptions& o = options_;
-  const double Tc = o.control_period;
-
-  // Log header and storage (reused: no allocation when the shape repeats).
-  log->control_period = Tc;
+  log->control_period = options_.control_period;
   log->physics_dt = model.timestep();
   log->planned_steps = planned_steps_;
   log->task_steps = task_steps_;
@@ -132,122 +143,167 @@ void Rollout::Run(ReferenceSource* references, Observer* observer, RolloutLog* l
       log->tau_max[i] = joints[static_cast<std::size_t>(i)].torque_limit;
   }
   log->Allocate(static_cast<int>(nj));
+}
 
-  // Reset: home posture, servo targets at home, no external force, the observer's props.
-  robot::ResetToHome(model, &I.data);
+// Reset: home posture, servo targets at home, no external force, the observer's props; then
+// settle at home (servo targets = home joint angles). False (log finished) if unstable.
+bool Rollout::ResetAndSettle(Observer* observer, RolloutLog* log) {
+  Impl& I = *impl_;
+  const mjModel* m = I.m;
+  mjData* d = I.data.mj();
+  robot::ResetToHome(I.model, &I.data);
   mju_zero(d->xfrc_applied, 6 * m->nbody);
   observer->Reset(d);
   mj_forward(m, d);
   for (int i = 0; i < mjNWARNING; ++i) I.warnings[i] = d->warning[i].number;
 
-  auto finish = [&](Outcome outcome, std::string reason, int steps) {
-    log->outcome = outcome;
-    log->reason = std::move(reason);
-    log->steps = steps;
-    log->sim_seconds = steps * Tc;
-    log->wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  // A new MuJoCo warning (MuJoCo may also have reset the state) or a runaway velocity.
-  auto unstable = [&](std::string* why) {
-    for (int i = 0; i < mjNWARNING; ++i) {
-      if (d->warning[i].number != I.warnings[i]) {
-        *why =
-            fmt::format("MuJoCo warning: {} (at index {})", WarningName(i), d->warning[i].lastinfo);
-        return true;
-      }
-    }
-    for (int i = 0; i < m->nv; ++i) {
-      if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > o.max_joint_speed) {
-        *why = fmt::format("velocity {} of dof {} beyond {} (diverged)", d->qvel[i], i,
-                           o.max_joint_speed);
-        return true;
-      }
-    }
-    return false;
-  };
-
-  // Settle at home (servo targets = home joint angles).
-  const int settle_steps = static_cast<int>(std::lround(o.settle_time / model.timestep()));
+  // Settle.
+  const int settle_steps = static_cast<int>(std::lround(options_.settle_time / I.model.timestep()));
   std::string why;
   for (int i = 0; i < settle_steps; ++i) {
     mj_step(m, d);
-    if (unstable(&why)) return finish(Outcome::kSimUnstable, "during settling: " + why, 0);
+    if (DetectInstability(&why)) {
+      Finish(Outcome::kSimUnstable, "during settling: " + why, 0, log);
+      return false;
+    }
   }
+  return true;
+}
 
-  // The controller's configuration: measured base pose, joints at the servo targets. A fresh
-  // controller: every task holds its value at q_c(0); then the references start.
-  I.q_c = Eigen::Map<const Vec>(d->qpos, model.nq());
+// The controller's configuration: measured base pose, joints at the servo targets. A fresh
+// controller: every task holds its value at q_c(0); then the references start.
+void Rollout::StartController(ReferenceSource* references) {
+  Impl& I = *impl_;
+  const robot::RobotModel& model = I.model;
+  const auto& joints = model.joints();
+  const auto nj = static_cast<Eigen::Index>(joints.size());
+  I.q_c = Eigen::Map<const Vec>(I.data.mj()->qpos, model.nq());
   for (Eigen::Index i = 0; i < nj; ++i)
     I.q_c[joints[static_cast<std::size_t>(i)].qpos_adr] = I.home_joints[i];
   robot::ForwardKinematics(model, &I.kin, I.q_c);
   I.controller = std::make_unique<control::Controller>(model, *I.controller_config);
   I.controller->HoldCurrent(I.q_c);
   references->Start(I.kin, I.controller.get());
+}
 
-  Stop stop;
-  const double inv_n = 1.0 / substeps_;
-  for (int k = 0; k < planned_steps_; ++k) {
-    const double t = k * Tc;
-    // 1. Observe the state at t_k (positions, contacts).
-    mj_step1(m, d);
-    if (!observer->Observe(k, t, &I.data, I.controller.get(), &stop))
-      return finish(stop.outcome, std::move(stop.reason), k);
-
-    // 2. References at t_k.
-    references->Update(k, t, I.data, I.controller.get());
-
-    // 3. The controller at its own configuration q_c.
-    const control::StepResult& step = I.controller->Step(I.q_c);
-    int status = 0;
-    for (std::size_t l = 0; l < step.levels.size(); ++l) {
-      if (step.levels[l].status != qp::QpStatus::kOptimal) status |= 1 << l;
-    }
-    if (!step.ok)
-      return finish(
-          Outcome::kQpFailed,
-          fmt::format("QP failed at t = {:.3f} s: level {}: {}", t, step.failed_level, step.reason),
-          k);
-    I.dq = step.dq;
-
-    // Record tick k (measured state at t_k; the torque row follows below).
-    log->time[k] = t;
-    log->qpos.row(k) = Eigen::Map<const Vec>(d->qpos, m->nq).transpose();
-    log->qvel.row(k) = Eigen::Map<const Vec>(d->qvel, m->nv).transpose();
-    I.JointsOf(I.q_c, &I.target_prev);
-    log->q_target.row(k) = I.target_prev.transpose();
-    robot::JointPositions(model, I.data, I.q_joint);
-    log->q_joint.row(k) = I.q_joint.transpose();
-    log->qp_status[k] = status;
-
-    // 4. Physics over the control period: servo targets move linearly to the new q_c.
-    I.q_next = I.q_c;
-    mj_integratePos(m, I.q_next.data(), I.dq.data(), Tc);
-    I.JointsOf(I.q_next, &I.target_next);
-    I.tau_sum.setZero();
-    I.tau_limit_sum.setZero();
-    for (int j = 0; j < substeps_; ++j) {
-      if (j > 0) mj_step1(m, d);
-      I.target = I.target_prev + ((j + 1) * inv_n) * (I.target_next - I.target_prev);
-      robot::SetServoTargets(model, &I.data, I.target);
-      observer->BeforeStep(d);
-      mj_step2(m, d);
-      if (unstable(&why))
-        return finish(
-            Outcome::kSimUnstable,
-            fmt::format("simulation unstable at t = {:.3f} s: {}", t + j * model.timestep(), why),
-            k);
-      robot::JointTorques(model, I.data, I.tau);
-      I.tau_sum += I.tau;
-      robot::JointLimitTorques(model, I.data, I.tau_limit);
-      I.tau_limit_sum += I.tau_limit;
-    }
-    log->tau.row(k) = (I.tau_sum * inv_n).transpose();
-    log->tau_limit.row(k) = (I.tau_limit_sum * inv_n).transpose();
-    I.q_c = I.q_next;
-    log->steps = k + 1;
+// Control tick k (rollout.h: 1. to 4.). False (log finished) if the roll-out ends here.
+bool Rollout::RunTick(int k, ReferenceSource* references, Observer* observer, RolloutLog* log) {
+  Impl& I = *impl_;
+  const double t = k * options_.control_period;
+  // 1. Observe the state at t_k (positions, contacts).
+  mj_step1(I.m, I.data.mj());
+  if (!observer->Observe(k, t, &I.data, I.controller.get(), &I.stop)) {
+    Finish(I.stop.outcome, std::move(I.stop.reason), k, log);
+    return false;
   }
-  finish(Outcome::kCompleted, "", planned_steps_);
+
+  // 2. References at t_k.
+  references->Update(k, t, I.data, I.controller.get());
+
+  // 3. The controller at its own configuration q_c.
+  const control::StepResult& step = I.controller->Step(I.q_c);
+  int status = 0;
+  for (std::size_t l = 0; l < step.levels.size(); ++l) {
+    if (step.levels[l].status != qp::QpStatus::kOptimal) status |= 1 << l;
+  }
+  if (!step.ok) {
+    Finish(
+        Outcome::kQpFailed,
+        fmt::format("QP failed at t = {:.3f} s: level {}: {}", t, step.failed_level, step.reason),
+        k, log);
+    return false;
+  }
+  I.dq = step.dq;
+  RecordTick(k, t, status, log);
+
+  // 4. Physics over the control period.
+  return StepPhysics(k, t, observer, log);
+}
+
+// Record tick k (measured state at t_k; the torque row follows in StepPhysics).
+void Rollout::RecordTick(int k, double t, int status, RolloutLog* log) {
+  Impl& I = *impl_;
+  const mjModel* m = I.m;
+  const mjData* d = I.data.mj();
+  log->time[k] = t;
+  log->qpos.row(k) = Eigen::Map<const Vec>(d->qpos, m->nq).transpose();
+  log->qvel.row(k) = Eigen::Map<const Vec>(d->qvel, m->nv).transpose();
+  I.JointsOf(I.q_c, &I.target_prev);
+  log->q_target.row(k) = I.target_prev.transpose();
+  robot::JointPositions(I.model, I.data, I.q_joint);
+  log->q_joint.row(k) = I.q_joint.transpose();
+  log->qp_status[k] = status;
+}
+
+// Physics over the control period of tick k: servo targets move linearly to the new q_c; the
+// torque rows are the means over the substeps. False (log finished) if unstable.
+bool Rollout::StepPhysics(int k, double t, Observer* observer, RolloutLog* log) {
+  Impl& I = *impl_;
+  const robot::RobotModel& model = I.model;
+  const mjModel* m = I.m;
+  mjData* d = I.data.mj();
+  const double inv_n = 1.0 / substeps_;
+  I.q_next = I.q_c;
+  mj_integratePos(m, I.q_next.data(), I.dq.data(), options_.control_period);
+  I.JointsOf(I.q_next, &I.target_next);
+  I.tau_sum.setZero();
+  I.tau_limit_sum.setZero();
+  std::string why;
+  for (int j = 0; j < substeps_; ++j) {
+    if (j > 0) mj_step1(m, d);
+    I.target = I.target_prev + ((j + 1) * inv_n) * (I.target_next - I.target_prev);
+    robot::SetServoTargets(model, &I.data, I.target);
+    observer->BeforeStep(d);
+    mj_step2(m, d);
+    if (DetectInstability(&why)) {
+      Finish(Outcome::kSimUnstable,
+             fmt::format("simulation unstable at t = {:.3f} s: {}", t + j * model.timestep(), why),
+             k, log);
+      return false;
+    }
+    robot::JointTorques(model, I.data, I.tau);
+    I.tau_sum += I.tau;
+    robot::JointLimitTorques(model, I.data, I.tau_limit);
+    I.tau_limit_sum += I.tau_limit;
+  }
+  log->tau.row(k) = (I.tau_sum * inv_n).transpose();
+  log->tau_limit.row(k) = (I.tau_limit_sum * inv_n).transpose();
+  I.q_c = I.q_next;
+  log->steps = k + 1;
+  return true;
+}
+
+// A new MuJoCo warning (MuJoCo may also have reset the state) or a runaway velocity; *why
+// says which.
+bool Rollout::DetectInstability(std::string* why) const {
+  const Impl& I = *impl_;
+  const mjModel* m = I.m;
+  const mjData* d = I.data.mj();
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (d->warning[i].number != I.warnings[i]) {
+      *why =
+          fmt::format("MuJoCo warning: {} (at index {})", WarningName(i), d->warning[i].lastinfo);
+      return true;
+    }
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > options_.max_joint_speed) {
+      *why = fmt::format("velocity {} of dof {} beyond {} (diverged)", d->qvel[i], i,
+                         options_.max_joint_speed);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Ends the roll-out: outcome, reason, the complete ticks and the times.
+void Rollout::Finish(Outcome outcome, std::string reason, int steps, RolloutLog* log) const {
+  log->outcome = outcome;
+  log->reason = std::move(reason);
+  log->steps = steps;
+  log->sim_seconds = steps * options_.control_period;
+  log->wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->wall_start).count();
 }
 
 }  // namespace wbmo::sim

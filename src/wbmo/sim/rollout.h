@@ -130,6 +130,17 @@ class Rollout {
 
  private:
   struct Impl;
+  // The steps of Run (header comment). Those returning bool return false when the roll-out
+  // ended there (log finished).
+  void StartLog(RolloutLog* log) const;
+  bool ResetAndSettle(Observer* observer, RolloutLog* log);
+  void StartController(ReferenceSource* references);
+  bool RunTick(int k, ReferenceSource* references, Observer* observer, RolloutLog* log);
+  void RecordTick(int k, double t, int status, RolloutLog* log);
+  bool StepPhysics(int k, double t, Observer* observer, RolloutLog* log);
+  bool DetectInstability(std::string* why) const;
+  void Finish(Outcome outcome, std::string reason, int steps, RolloutLog* log) const;
+
   std::unique_ptr<Impl> impl_;
   RolloutOptions options_;
   control::ControllerConfig controller_config_;
