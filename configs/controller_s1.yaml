@@ -7,7 +7,7 @@
 # follows com_x, Y is held; hands X and Z follow the hand ProMP, Y is held; feet: full pose
 # held; Head: the neck joints held. Every held axis keeps its value at t = 0.
 
-control_period: 0.005   # s: 200 Hz (paper's robot: 100 Hz-1 kHz); see sim/rollout.h
+control_period: 0.005   # s: 200 Hz (paper's robot: 100 Hz-1 kHz); see src/wbmo/sim/rollout.h
 # Gains in 1/s (gain * control_period <= 1; the feet use 1/T, deadbeat); error saturation
 # max_error 5 cm on the driven tasks. Damped least squares eps I per level (Eq. 1's
 # regularization). Level 2 (hands, CoM) takes the smallest

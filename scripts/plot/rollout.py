@@ -83,7 +83,7 @@ def main():
                 c = "tau:" + side + jn
                 if c in col:
                     # The joint's effort: actuator torque plus the torque of its joint-limit
-                    # stop (what Eq. 13 counts, task/lift_box.h); the actuator's alone dashed.
+                    # stop (what Eq. 13 counts, task/lift_box/cost.h); the actuator's alone dashed.
                     lim = col.get("tau_limit:" + side + jn)
                     effort = col[c] if lim is None else [a + b for a, b in zip(col[c], lim)]
                     ax.plot(t, effort, lw=1.1, color=f"C{k % 10}", label=side + jn)
