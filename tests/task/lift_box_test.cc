@@ -199,6 +199,19 @@ TEST(LiftBoxTask, LoadsTheRealInitialSetsOfTableI) {
   EXPECT_EQ(t->StartPoint("all").size(), 10);
 }
 
+TEST(LiftBoxTask, ThePayloadBodyMustBeAMocapBodyOfTheModel) {
+  LiftBoxConfig config = LoadLiftBoxConfig(kConfig);
+  config.scene.payload_body = "chest";
+  auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
+  try {
+    LiftBoxTask t(config, model, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("payload.body"));
+    EXPECT_THAT(e.what(), HasSubstr("must be a mocap body"));
+  }
+}
+
 TEST(LiftBoxTask, ModelTimestepMustMatchTheConfig) {
   LiftBoxConfig config = LoadLiftBoxConfig(kConfig);
   config.physics_dt = 0.002;

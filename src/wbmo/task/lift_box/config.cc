@@ -237,6 +237,7 @@ LiftBoxConfig ParseLiftBoxConfig(const YamlMap& root, const CampaignSectionReade
   c.scene.payload_mass = payload.GetInRange("mass", 0.0, 100.0);
   c.scene.payload_in_com = payload.Get<bool>("in_com", true);
   c.scene.payload_body = payload.Get<std::string>("body", std::string());
+  if (payload.Has("body")) Remember(&c, payload, "body");
   payload.Finish();
   ParseCost(root.Map("cost"), &c);
 

@@ -128,6 +128,12 @@ LiftBoxTask::LiftBoxTask(LiftBoxConfig config, std::shared_ptr<const robot::Robo
   if (std::abs(model_->timestep() - config_.physics_dt) > 1e-12)
     Fail(config_.Where("rollout.physics_dt"), "{} s differs from the model's timestep {} s ({})",
          config_.physics_dt, model_->timestep(), model_->model_file().string());
+  // The box must be a mocap body of the model (the error names the config key).
+  try {
+    (void)Payload(*model_, config_.scene.payload_mass, config_.scene.payload_body);
+  } catch (const Error& e) {
+    Fail(config_.Where("payload.body"), "{}", e.what());
+  }
   if (sets_.empty()) Fail(config_.Where("sets.combined"), "no initial set");
   const promp::ProMP& first = sets_.front().promp;
   for (const auto& set : sets_) {
