@@ -2,11 +2,13 @@
 // synthetic, reachable set; perturbations that must fail; payload; determinism; threads; and
 // the real initial sets' API (their verdict is reported by `wbmo rollout`, not asserted).
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "task/synthetic_task.h"
 #include "wbmo/task/lift_box.h"
 
@@ -199,29 +201,23 @@ TEST(LiftBoxTask, LoadsTheRealInitialSetsOfTableI) {
   EXPECT_EQ(t->StartPoint("all").size(), 10);
 }
 
-TEST(LiftBoxTask, ThePayloadBodyMustBeAMocapBodyOfTheModel) {
+// The error of building the task from the shipped config after `edit`.
+std::string TaskErrorOf(const std::function<void(LiftBoxConfig*)>& edit) {
   LiftBoxConfig config = LoadLiftBoxConfig(kConfig);
-  config.scene.payload_body = "chest";
+  edit(&config);
   auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
-  try {
-    LiftBoxTask t(config, model, {});
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("payload.body"));
-    EXPECT_THAT(e.what(), HasSubstr("must be a mocap body"));
-  }
+  return ErrorOf([&] { LiftBoxTask(config, model, {}); });
+}
+
+TEST(LiftBoxTask, ThePayloadBodyMustBeAMocapBodyOfTheModel) {
+  const std::string err = TaskErrorOf([](LiftBoxConfig* c) { c->scene.payload_body = "chest"; });
+  EXPECT_THAT(err, HasSubstr("payload.body"));
+  EXPECT_THAT(err, HasSubstr("must be a mocap body"));
 }
 
 TEST(LiftBoxTask, ModelTimestepMustMatchTheConfig) {
-  LiftBoxConfig config = LoadLiftBoxConfig(kConfig);
-  config.physics_dt = 0.002;
-  auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
-  try {
-    LiftBoxTask t(config, model, {});
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("rollout.physics_dt"));
-  }
+  const std::string err = TaskErrorOf([](LiftBoxConfig* c) { c->physics_dt = 0.002; });
+  EXPECT_THAT(err, HasSubstr("rollout.physics_dt"));
 }
 
 }  // namespace
