@@ -44,8 +44,10 @@ endif()
 file(GLOB WBMO_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/wbmo/*.cc)
 add_executable(wbmo ${WBMO_APP_SOURCES})
 target_link_libraries(wbmo PRIVATE ${WBMO_ALL_MODULES} CLI11::CLI11 wbmo_warnings)
-target_compile_definitions(wbmo PRIVATE WBMO_VERSION="${PROJECT_VERSION}"
-                                        WBMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(wbmo PRIVATE WBMO_VERSION="${PROJECT_VERSION}")
+
+# Install rules, the exported CMake package and the .deb.
+include(cmake/Install.cmake)
 
 # Fuzz targets (fuzz/CMakeLists.txt): the regression ctests, or the libFuzzer binaries.
 if(WBMO_BUILD_TESTS)

@@ -1,5 +1,6 @@
 # wbmo_module(name DEPS ...): library wbmo_<name> from src/wbmo/<name>/**.cc.
 # A module without sources yet is skipped (and so are modules depending on it).
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR of the installed include path
 set(WBMO_ALL_MODULES "")
 set(WBMO_MODULE_NAMES "")
 
@@ -16,9 +17,9 @@ function(wbmo_module name)
     endif()
   endforeach()
   add_library(wbmo_${name} STATIC ${sources})
-  target_include_directories(wbmo_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(wbmo_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(wbmo_${name} PUBLIC ${ARG_DEPS} PRIVATE wbmo_warnings)
-  target_compile_definitions(wbmo_${name} PUBLIC WBMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(name STREQUAL "bench" AND MPI_CXX_FOUND)
     target_compile_definitions(wbmo_${name} PUBLIC WBMO_HAVE_MPI=1)
   endif()

@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs qhull
   libnlopt-cxx-dev                    # NLopt with AGS (nlopt_cxx only)
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libalglib-dev                       # reference QP solver, tests only
   libopenmpi-dev openmpi-bin          # optional: campaign across hosts

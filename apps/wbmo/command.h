@@ -29,11 +29,8 @@ bool RegisterCommand(const std::string& name, AddCommandFn add);
 // Prints one JSON object on stdout (the --json contract of every information subcommand).
 void PrintJson(const nlohmann::json& j);
 
-// Runs scripts/plot/<script> with python3 and the given arguments; throws on failure.
+// Runs <data folder>/scripts/plot/<script> (common/data_dir.h) with python3 and the given arguments; throws on failure.
 void RunPlotScript(const std::string& script, const std::vector<std::string>& args);
-
-// Path of a file shipped in the source tree (models/, configs/, scripts/).
-std::string SourcePath(const std::string& relative);
 
 // Option validators with a readable range in their message, e.g.
 //   --budget: expected an integer in [1, 10000000], got '0'

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "command.h"
+#include "wbmo/common/data_dir.h"
 #include "wbmo/common/error.h"
 
 namespace wbmo::app {
@@ -58,13 +59,9 @@ CLI::Validator NumberIn(double lo, double hi, bool lo_open) {
       "FLOAT in " + range);
 }
 
-std::string SourcePath(const std::string& relative) {
-  return (std::filesystem::path(WBMO_SOURCE_DIR) / relative).string();
-}
-
 void RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   // Debian's interpreter: python3-matplotlib is installed for it (a PATH python may lack it).
-  std::string cmd = "/usr/bin/python3 '" + SourcePath("scripts/plot/" + script) + "'";
+  std::string cmd = "/usr/bin/python3 '" + DataPath("scripts/plot/" + script).string() + "'";
   for (const auto& a : args) cmd += " '" + a + "'";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) throw Error(fmt::format("plot script {} failed (exit {})", script, rc));

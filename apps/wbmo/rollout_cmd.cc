@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 
 #include "command.h"
+#include "wbmo/common/data_dir.h"
 #include "wbmo/common/error.h"
 #include "wbmo/common/json.h"
 #include "wbmo/common/table.h"
@@ -32,7 +33,7 @@ namespace wbmo::app {
 namespace {
 
 struct RolloutOptions {
-  std::string config = "configs/lift_box.yaml";
+  std::string config;  // empty: the shipped configs/lift_box.yaml
   std::string set = "r_all";
   std::string weights;
   std::string log;
@@ -147,7 +148,8 @@ void RunAllSets(const task::LiftBoxTask& t, bool json) {
 }
 
 void Run(const RolloutOptions& o) {
-  const auto t = task::LiftBoxTask::Load(o.config);
+  const auto t = task::LiftBoxTask::Load(o.config.empty() ? DataPath("configs/lift_box.yaml")
+                                                          : std::filesystem::path(o.config));
   if (o.set == "all-sets") {
     if (!o.weights.empty() || !o.log.empty() || !o.plot.empty() || !o.video.empty())
       throw Error("--set all-sets takes no --weights, --log, --plot or --video");
@@ -201,7 +203,8 @@ void AddRolloutCommand(CLI::App& root) {
   auto o = std::make_shared<RolloutOptions>();
   CLI::App* cmd = root.add_subcommand(
       "rollout", "simulate the lift-box task for an initial set: cost F, margins, verdict");
-  cmd->add_option("--config", o->config, "experiment config")->capture_default_str();
+  cmd->add_option("--config", o->config,
+                  "experiment config (default: the shipped configs/lift_box.yaml)");
   cmd->add_option("--set", o->set, "initial set (r1, r_all, ...) or all-sets")
       ->capture_default_str();
   cmd->add_option("--weights", o->weights, "JSON file with the optimization vector x (Eq. 14)");

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "wbmo/common/data_dir.h"
 #include "wbmo/common/error.h"
 #include "wbmo/common/yaml.h"
 #include "wbmo/mocap/reader.h"
@@ -20,7 +21,7 @@ const ManifestEntry& Manifest::at(const std::string& id) const {
 }
 
 std::filesystem::path DefaultManifestPath() {
-  return std::filesystem::path(WBMO_SOURCE_DIR) / "data" / "demos" / "manifest.yaml";
+  return DataPath("data/demos/manifest.yaml");
 }
 
 Manifest LoadManifest(const std::filesystem::path& file) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "wbmo/common/data_dir.h"
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/body_model.h"
 #include "wbmo/mocap/floor_frame.h"
@@ -18,11 +19,14 @@ double Distance(const mocap::Recording& rec, const mocap::SkeletonRoles& roles,
   return (PointPosition(rec, roles.at(a), frame) - PointPosition(rec, roles.at(b), frame)).norm();
 }
 
-// Path relative to the source tree when the file lies inside it.
+// Path relative to the data folder (common/data_dir.h) when the file lies inside it, so a
+// shipped recording has the same name wherever wbmo is installed.
 std::string SourceName(const std::filesystem::path& file) {
+  const auto data = FindDataDir();
+  if (!data) return file.string();
   std::error_code ec;
   const auto abs = std::filesystem::weakly_canonical(file, ec);
-  const auto root = std::filesystem::weakly_canonical(WBMO_SOURCE_DIR, ec);
+  const auto root = std::filesystem::weakly_canonical(*data, ec);
   const auto rel = abs.lexically_relative(root);
   if (!ec && !rel.empty() && rel.native()[0] != '.') return rel.generic_string();
   return file.string();
