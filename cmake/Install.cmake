@@ -55,8 +55,12 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 include(CPack)
 
 if(WBMO_BUILD_TESTS)
+  set(sanitized "")
+  if(WBMO_SANITIZE)
+    set(sanitized "--sanitized")
+  endif()
   add_test(NAME install.relocated
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/relocated_test.sh
-                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${sanitized})
   set_tests_properties(install.relocated PROPERTIES TIMEOUT 600)
 endif()

@@ -5,10 +5,15 @@
 #   3. from T/elsewhere: `wbmo model info`, `wbmo rollout --set all`, a tiny `wbmo benchmark`
 #      and `wbmo plot` of it, and `import wbmo` when the Python module is built;
 #   4. a project using find_package(wbmo) and wbmo::wbmo configures, builds and runs.
-# Usage: relocated_test.sh BUILD_DIR SOURCE_DIR
+# Usage: relocated_test.sh BUILD_DIR SOURCE_DIR [--sanitized]
+#   --sanitized: the build uses ASan/UBSan: the consumer is built with them too, and step 2 is
+#   skipped (the sanitizers embed source locations; a sanitized build is not one to ship).
 set -euo pipefail
 build=$(realpath "$1")
 source_dir=$(realpath "$2")
+sanitized="${3:-}"
+consumer_flags=""
+[ "$sanitized" = "--sanitized" ] && consumer_flags="-fsanitize=address,undefined"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 unset WBMO_DATA_DIR PYTHONPATH
@@ -21,7 +26,7 @@ mkdir "$tmp/elsewhere"
 cd "$tmp/elsewhere"
 
 # 2. Nothing installed that runs may name the trees it was built from.
-for f in "$P/bin/wbmo" $(find "$P" -name 'wbmo*.so'); do
+for f in $([ -z "$sanitized" ] && echo "$P/bin/wbmo" && find "$P" -name 'wbmo*.so'); do
   for tree in "$source_dir" "$build"; do
     if grep -qF "$tree" "$f"; then fail "$f contains the path $tree"; fi
   done
@@ -51,7 +56,8 @@ fi
 
 # 4. A consumer of the CMake package.
 cmake -S "$source_dir/tests/install/consumer" -B consumer -DCMAKE_PREFIX_PATH="$P" \
-  -DCMAKE_BUILD_TYPE=Release > consumer.log 2>&1 || fail "consumer configure: $(tail -20 consumer.log)"
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$consumer_flags" -DCMAKE_EXE_LINKER_FLAGS="$consumer_flags" \
+  > consumer.log 2>&1 || fail "consumer configure: $(tail -20 consumer.log)"
 cmake --build consumer -j2 >> consumer.log 2>&1 || fail "consumer build: $(tail -20 consumer.log)"
 ./consumer/wbmo_consumer "$P/share/wbmo/models/icub" > consumer.txt || fail "consumer run"
 grep -Eq "^icub mass [0-9.]+ kg$" consumer.txt || fail "consumer printed: $(cat consumer.txt)"
