@@ -3,7 +3,8 @@
 #   P/lib/libwbmo_<module>.a, P/include/wbmo/<module>/*.h
 #   P/lib/cmake/wbmo                        find_package(wbmo) -> target wbmo::wbmo
 #   P/share/wbmo                            configs/, models/, data/ (the shipped
-#                                           demonstrations), scripts/plot/
+#                                           demonstrations), scripts/plot/ and
+#                                           scripts/report/
 # Nothing installed refers to the source tree: the programs find P/share/wbmo relative to
 # themselves (src/wbmo/common/data_dir.h). The build tree finds the source tree through the
 # file <build>/wbmo-data-dir, written here and not installed.
@@ -38,7 +39,7 @@ set(WBMO_SHARE ${CMAKE_INSTALL_DATADIR}/wbmo)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs ${PROJECT_SOURCE_DIR}/models DESTINATION ${WBMO_SHARE})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/cmu ${PROJECT_SOURCE_DIR}/data/demos
         DESTINATION ${WBMO_SHARE}/data)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/plot DESTINATION ${WBMO_SHARE}/scripts
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/plot ${PROJECT_SOURCE_DIR}/scripts/report DESTINATION ${WBMO_SHARE}/scripts
         PATTERN "__pycache__" EXCLUDE)
 
 # The .deb: runtime dependencies from dpkg-shlibdeps, the plot scripts' Python packages by name.

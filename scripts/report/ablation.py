@@ -55,14 +55,20 @@ def row(folder, name, label):
     return f"| {label} | {len(feasible)} / {len(initial)}: {sets} | {limit_text} | {cobyla} | {ccmaes} |"
 
 
-def main():
-    folder = Path(sys.argv[1] if len(sys.argv) > 1 else "results/ablation")
-    print("| model | feasible initial sets: F | largest joint-limit torque, N m (joint) "
-          "| COBYLA I on all, K = 500 | CCMA-ES median I (IQR) on all, K = 500 |")
-    print("|---|---|---|---:|---:|")
+def table_lines(folder):
+    """The Markdown table, one string per line (also read by scripts/plot/report.py)."""
+    lines = ["| model | feasible initial sets: F | largest joint-limit torque, N m (joint) "
+             "| COBYLA I on all, K = 500 | CCMA-ES median I (IQR) on all, K = 500 |",
+             "|---|---|---|---:|---:|"]
     for name, label in ROWS:
         if (folder / f"{name}_initial.json").exists():
-            print(row(folder, name, label))
+            lines.append(row(folder, name, label))
+    return lines
+
+
+def main():
+    folder = Path(sys.argv[1] if len(sys.argv) > 1 else "results/ablation")
+    print("\n".join(table_lines(folder)))
 
 
 if __name__ == "__main__":

@@ -245,6 +245,58 @@ TEST(BenchmarkCli, PlotWritesTheCampaignFigures) {
   }
 }
 
+TEST(BenchmarkCli, ReportIsOneSelfContainedPage) {
+  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0 &&
+      std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib not installed";
+  const fs::path dir = Scratch("report");
+  const CliRun run = Wbmo(Args(TinyConfig(dir, 0.0, 20), dir / "out", 2));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(Wbmo("plot '" + (dir / "out").string() + "' --formats svg").exit_code, 0);
+  const CliRun r = Wbmo("report '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = ReadFile(dir / "out" / "report.html");
+  EXPECT_THAT(page, HasSubstr("<h2>Table II</h2>"));
+  EXPECT_THAT(page, HasSubstr("<figcaption>fig5_convergence</figcaption>"));
+  EXPECT_THAT(page, HasSubstr("<svg"));  // inlined, not linked
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(page.find("href=\"http"), std::string::npos);
+  const json results = json::parse(ReadFile(dir / "out" / "results.json"));
+  EXPECT_THAT(page, HasSubstr(results.at("campaign").at("config_hash").get<std::string>()));
+  // Every unit is listed, and its convergence data is the best feasible F after each improvement.
+  const std::string open = "<script type=application/json id=curves>";
+  const std::size_t at = page.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = page.find("</script>", at);
+  const json curves = json::parse(page.substr(at + open.size(), end - at - open.size()));
+  ASSERT_EQ(curves.size(), static_cast<std::size_t>(kUnits));
+  for (const json& c : curves) {
+    const json unit = json::parse(ReadFile(dir / "out" / "units" / (c.at("id").get<std::string>() + ".json")));
+    const json& f = unit.at("history").at("f");
+    const json& ok = unit.at("history").at("feasible");
+    double best = 1e300;
+    std::size_t k = 0;
+    const json& pts = c.at("points");
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (ok[i].get<double>() == 0.0 || f[i].is_null() || f[i].get<double>() >= best) continue;
+      best = f[i].get<double>();
+      ASSERT_LT(k, pts.size()) << c.at("id");
+      EXPECT_EQ(pts[k][0].get<std::size_t>(), i + 1) << c.at("id");
+      EXPECT_EQ(pts[k][1].get<double>(), best) << c.at("id");
+      ++k;
+    }
+    EXPECT_GE(pts.size(), k) << c.at("id");  // plus the last roll-out
+    EXPECT_THAT(page, HasSubstr("<td>" + c.at("id").get<std::string>() + "</td>"));
+  }
+  const CliRun none = Wbmo("report '" + (dir / "nothing").string() + "'");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_THAT(none.err, HasSubstr("results.json"));
+  const CliRun bad = Wbmo("report '" + (dir / "out").string() + "' --ablation '" +
+                          (dir / "nope").string() + "'");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("--ablation"));
+}
+
 TEST(BenchmarkCli, OptimizeRunsTheLiftBoxTaskOfOneSet) {
   const std::string config = std::string(WBMO_SOURCE_DIR) + "/configs/lift_box.yaml";
   const CliRun r = Wbmo("optimize --config '" + config +

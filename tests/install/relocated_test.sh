@@ -48,6 +48,8 @@ YAML
   > bench.txt 2>&1 || fail "benchmark: $(cat bench.txt)"
 "$P/bin/wbmo" plot tiny --formats svg > plot.txt 2>&1 || fail "plot: $(cat plot.txt)"
 [ -s tiny/figures/fig5_convergence.svg ] || fail "plot wrote no fig5_convergence.svg"
+"$P/bin/wbmo" report tiny > report.txt 2>&1 || fail "report: $(cat report.txt)"
+grep -q "<svg" tiny/report.html || fail "report.html has no inlined figure"
 module=$(find "$P" -name 'wbmo*.so' -print -quit)
 if [ -n "$module" ]; then
   PYTHONPATH=$(dirname "$module") python3 -c "import wbmo; print(wbmo.__doc__ is not None)" \
