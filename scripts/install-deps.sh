@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs qhull
+  libtinyxml2-dev                     # URDF import: edits the MJCF MuJoCo writes
   libnlopt-cxx-dev                    # NLopt with AGS (nlopt_cxx only)
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

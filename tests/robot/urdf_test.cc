@@ -2,6 +2,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,6 +22,47 @@ namespace {
 using testing::DataDir;
 using testing::ErrorOf;
 using ::testing::HasSubstr;
+
+namespace fs = std::filesystem;
+
+// A copy of tests/data/robot/urdf_biped with its robot.urdf edited by `edit`, in a folder
+// removed at destruction.
+class EditedBiped {
+ public:
+  EditedBiped(const std::string& tag, const std::function<std::string(std::string)>& edit)
+      : dir_(fs::temp_directory_path() /
+             ("wbmo_urdftest_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const fs::path src = fs::path(DataDir()) / "urdf_biped";
+    fs::copy_file(src / "robot.yaml", dir_ / "robot.yaml");
+    std::ifstream in(src / "robot.urdf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::ofstream(dir_ / "robot.urdf") << edit(ss.str());
+  }
+  ~EditedBiped() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string dir() const { return dir_.string(); }
+
+ private:
+  fs::path dir_;
+};
+
+std::string InsertBefore(std::string text, const std::string& at, const std::string& what) {
+  const std::size_t p = text.find(at);
+  if (p == std::string::npos) throw std::runtime_error("test: '" + at + "' not found");
+  return text.insert(p, what);
+}
+
+// The model in MuJoCo's binary format (mj_saveModel), for comparing two models.
+std::vector<char> Bytes(const mjModel* m) {
+  std::vector<char> buffer(static_cast<std::size_t>(mj_sizeModel(m)));
+  mj_saveModel(m, nullptr, buffer.data(), static_cast<int>(buffer.size()));
+  return buffer;
+}
 
 int TempFileCount() {
   int n = 0;
@@ -91,6 +138,51 @@ TEST(Urdf, StandsAndItsJacobiansMatchFiniteDifferences) {
       EXPECT_LT((J - Jfd).norm() / J.norm(), 1e-6) << role;
     }
   }
+}
+
+TEST(Urdf, RobotTagInACommentChangesNothing) {
+  // The extension goes into the <robot> element, not into a comment that mentions one.
+  const EditedBiped edited("comment", [](std::string urdf) {
+    return InsertBefore(std::move(urdf), "<robot name=\"urdf_biped\">",
+                        "<!-- An older copy: <robot name=\"old\"> <link name=\"x\"/> -->\n");
+  });
+  const RobotModel model = RobotModel::Load(edited.dir());
+  const RobotModel shipped = RobotModel::Load(DataDir() + "/urdf_biped");
+  EXPECT_EQ(Bytes(model.mj()), Bytes(shipped.mj()));
+  for (const auto& role : FrameRoles()) EXPECT_GE(model.FrameId(role), 0) << role;
+}
+
+TEST(Urdf, ALinkNamedFloorIsABodyAndTheFloorPlaneIsStillAdded) {
+  // MuJoCo names are per object type: the link becomes a body "floor" of the robot and the
+  // importer's floor is the plane geom "floor" of the world body, as for any URDF.
+  const EditedBiped edited("floor", [](std::string urdf) {
+    return InsertBefore(std::move(urdf), "</robot>",
+                        "  <link name=\"floor\"/>\n"
+                        "  <joint name=\"floor_fixed\" type=\"fixed\">\n"
+                        "    <parent link=\"base\"/><child link=\"floor\"/><origin xyz=\"0 0 "
+                        "-0.05\"/>\n"
+                        "  </joint>\n");
+  });
+  const RobotModel model = RobotModel::Load(edited.dir());
+  const mjModel* m = model.mj();
+  const int body = mj_name2id(m, mjOBJ_BODY, "floor");
+  ASSERT_GE(body, 0);
+  EXPECT_EQ(m->body_parentid[body], mj_name2id(m, mjOBJ_BODY, "base"));
+  const int plane = mj_name2id(m, mjOBJ_GEOM, "floor");
+  ASSERT_GE(plane, 0);
+  EXPECT_EQ(m->geom_type[plane], mjGEOM_PLANE);
+  EXPECT_EQ(m->geom_bodyid[plane], 0);
+  EXPECT_GE(mj_name2id(m, mjOBJ_LIGHT, "top"), 0);
+  EXPECT_TRUE(SimulateStanding(model, 1.0).standing);
+}
+
+TEST(Urdf, MalformedXmlNamesTheFileAndLine) {
+  const EditedBiped edited("malformed", [](std::string urdf) {
+    return InsertBefore(std::move(urdf), "<link name=\"torso\">", "<link name=\"broken\">\n");
+  });
+  const std::string err = ErrorOf([&] { RobotModel::Load(edited.dir()); });
+  EXPECT_THAT(err, HasSubstr("robot.urdf:"));
+  EXPECT_THAT(err, HasSubstr("not well-formed XML"));
 }
 
 TEST(Urdf, NeedsATorqueLimitPerJoint) {

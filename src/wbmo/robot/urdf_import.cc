@@ -3,11 +3,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
+#include <tinyxml2.h>
 
 #include "wbmo/common/error.h"
 
@@ -33,25 +35,38 @@ struct TempFiles {
 };
 
 std::string ReadText(const fs::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) Fail({file.string(), 0, ""}, "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
 
-void WriteText(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-  if (!out) Fail({file.string(), 0, ""}, "cannot write temporary file");
+// Parses `text` (read from `file`) into `doc`; a malformed file is an error at its line.
+void Parse(const std::string& text, const std::string& file, tinyxml2::XMLDocument* doc) {
+  if (doc->Parse(text.data(), text.size()) == tinyxml2::XML_SUCCESS) return;
+  // ErrorStr() is "Error=<name> ErrorID=<id> (<hex>) Line number=<line>[: <detail>]".
+  const std::string str = doc->ErrorStr();
+  const std::size_t colon = str.find(": ", str.find("Line number="));
+  const std::string detail = colon == std::string::npos ? "" : ": " + str.substr(colon + 2);
+  Fail({file, doc->ErrorLineNum(), ""}, "not well-formed XML ({}{})", doc->ErrorName(), detail);
 }
 
-// Position just after the '>' of the tag starting at `start`; sets *self_closing.
-std::size_t TagEnd(const std::string& text, std::size_t start, bool* self_closing) {
-  const std::size_t gt = text.find('>', start);
-  if (gt == std::string::npos) return std::string::npos;
-  *self_closing = gt > 0 && text[gt - 1] == '/';
-  return gt + 1;
+void Save(tinyxml2::XMLDocument& doc, const fs::path& file) {
+  if (doc.SaveFile(file.string().c_str()) != tinyxml2::XML_SUCCESS)
+    Fail({file.string(), 0, ""}, "cannot write temporary file");
+}
+
+// The first element named `name` in the subtree of `parent` (depth first, document order)
+// whose attribute name="`value`", or nullptr.
+tinyxml2::XMLElement* FindNamed(tinyxml2::XMLElement* parent, const char* element,
+                                const std::string& value) {
+  for (tinyxml2::XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* n = e->Attribute("name");
+    if (std::strcmp(e->Name(), element) == 0 && n && value == n) return e;
+    if (tinyxml2::XMLElement* found = FindNamed(e, element, value)) return found;
+  }
+  return nullptr;
 }
 
 std::string Num(double v) { return fmt::format("{:.17g}", v); }
@@ -63,20 +78,24 @@ mjModel* LoadUrdfAsMjcf(const fs::path& urdf, const std::map<std::string, UrdfSe
   const std::string file = urdf.string();
   TempFiles temp;
 
-  // 1. The URDF with a MuJoCo extension keeping fixed links as bodies.
-  std::string text = ReadText(urdf);
-  if (text.find("<mujoco") == std::string::npos) {
-    const std::size_t robot = text.find("<robot");
-    bool self_closing = false;
-    const std::size_t at = robot == std::string::npos ? robot : TagEnd(text, robot, &self_closing);
-    if (at == std::string::npos || self_closing) Fail({file, 0, ""}, "no <robot> element");
-    const std::string folder = fs::absolute(urdf).parent_path().string();
-    text.insert(at, fmt::format("\n  <mujoco><compiler fusestatic=\"false\" discardvisual=\"true\" "
-                                "meshdir=\"{}/\"/></mujoco>",
-                                folder));
+  // 1. The URDF with a MuJoCo extension keeping fixed links as bodies (unless it has its own).
+  tinyxml2::XMLDocument in;
+  Parse(ReadText(urdf), file, &in);
+  tinyxml2::XMLElement* robot = in.RootElement();
+  if (!robot || std::strcmp(robot->Name(), "robot") != 0)
+    Fail({file, robot ? robot->GetLineNum() : 0, ""}, "no <robot> element (the root element is {})",
+         robot ? fmt::format("<{}>", robot->Name()) : "missing");
+  if (robot->NoChildren()) Fail({file, robot->GetLineNum(), "<robot>"}, "the robot has no links");
+  if (!robot->FirstChildElement("mujoco")) {
+    tinyxml2::XMLElement* ext = in.NewElement("mujoco");
+    tinyxml2::XMLElement* compiler = ext->InsertNewChildElement("compiler");
+    compiler->SetAttribute("fusestatic", "false");
+    compiler->SetAttribute("discardvisual", "true");
+    compiler->SetAttribute("meshdir", (fs::absolute(urdf).parent_path().string() + "/").c_str());
+    robot->InsertFirstChild(ext);
   }
   const fs::path urdf_copy = temp.Make(".urdf");
-  WriteText(urdf_copy, text);
+  Save(in, urdf_copy);
 
   // 2. Load and write back as MJCF.
   char err[1024] = "";
@@ -98,64 +117,61 @@ mjModel* LoadUrdfAsMjcf(const fs::path& urdf, const std::map<std::string, UrdfSe
   mj_deleteModel(m0);
   if (!saved) Fail({file, 0, ""}, "MuJoCo cannot write the URDF as MJCF: {}", err);
 
-  // 3. Edit the MJCF.
-  std::string xml = ReadText(mjcf);
-  if (const std::size_t d = xml.find("<default/>"); d != std::string::npos)
-    xml.replace(
-        d, 10,
-        fmt::format("<default><joint armature=\"{}\"/></default>", Num(kDefaultUrdfArmature)));
-  if (xml.find("<option") == std::string::npos) {
-    const std::size_t top = xml.find("<mujoco");
-    bool self_closing = false;
-    const std::size_t at = top == std::string::npos ? top : TagEnd(xml, top, &self_closing);
-    if (at == std::string::npos) Fail({file, 0, ""}, "unexpected MJCF from the URDF conversion");
-    xml.insert(at, "\n  <option timestep=\"0.001\"/>");
-  }
+  // 3. Complete the MJCF: defaults, option, sites, free joint, floor and light, servos.
+  tinyxml2::XMLDocument xml;
+  Parse(ReadText(mjcf), mjcf.string(), &xml);
+  tinyxml2::XMLElement* top = xml.RootElement();
+  if (!top || std::strcmp(top->Name(), "mujoco") != 0)
+    Fail({file, 0, ""}, "unexpected MJCF from the URDF conversion");
+  if (tinyxml2::XMLElement* d = top->FirstChildElement("default"); d && d->NoChildren())
+    d->InsertNewChildElement("joint")->SetAttribute("armature", Num(kDefaultUrdfArmature).c_str());
+  if (!top->FirstChildElement("option"))
+    top->InsertFirstChild(xml.NewElement("option"))->ToElement()->SetAttribute("timestep", "0.001");
+  tinyxml2::XMLElement* world = top->FirstChildElement("worldbody");
+  if (!world) Fail({file, 0, ""}, "the URDF has no links");
   for (const std::string& name : site_bodies) {
-    const std::string open = fmt::format("<body name=\"{}\"", name);
-    const std::size_t b = xml.find(open);
-    if (b == std::string::npos) continue;  // not a body: the loader reports the missing site
-    bool self_closing = false;
-    const std::size_t at = TagEnd(xml, b, &self_closing);
-    const std::string site = fmt::format("<site name=\"{}\"/>", name);
-    if (self_closing) {
-      xml.replace(at - 2, 2, ">" + site + "</body>");
-    } else {
-      xml.insert(at, site);
-    }
+    tinyxml2::XMLElement* body = FindNamed(world, "body", name);
+    if (!body) continue;  // not a body: the loader reports the missing site
+    body->InsertFirstChild(xml.NewElement("site"))->ToElement()->SetAttribute("name", name.c_str());
   }
-  const std::size_t wb = xml.find("<worldbody>");
-  if (wb == std::string::npos) Fail({file, 0, ""}, "the URDF has no links");
-  const std::size_t root = xml.find("<body", wb);
-  if (root == std::string::npos) Fail({file, 0, ""}, "the URDF has no link besides the world");
-  bool root_closed = false;
-  const std::size_t root_at = TagEnd(xml, root, &root_closed);
-  if (root_closed) Fail({file, 0, ""}, "the root link has no children");
-  xml.insert(root_at, "<freejoint name=\"root\"/>");
-  if (xml.find("name=\"floor\"") == std::string::npos) {
-    xml.insert(wb + 11,
-               "\n    <light name=\"top\" pos=\"0 0 3\" dir=\"0 0 -1\" directional=\"true\"/>"
-               "\n    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\"/>");
+  tinyxml2::XMLElement* root = world->FirstChildElement("body");
+  if (!root) Fail({file, 0, ""}, "the URDF has no link besides the world");
+  if (root->NoChildren()) Fail({file, 0, ""}, "the root link has no children");
+  root->InsertFirstChild(xml.NewElement("freejoint"))->ToElement()->SetAttribute("name", "root");
+  // The floor is a plane geom of the world body named "floor"; a link (body) of that name
+  // does not replace it (MuJoCo names are per object type).
+  if (!FindNamed(world, "geom", "floor")) {
+    tinyxml2::XMLElement* floor = xml.NewElement("geom");
+    floor->SetAttribute("name", "floor");
+    floor->SetAttribute("type", "plane");
+    floor->SetAttribute("size", "5 5 0.1");
+    world->InsertFirstChild(floor);
+    tinyxml2::XMLElement* light = xml.NewElement("light");
+    light->SetAttribute("name", "top");
+    light->SetAttribute("pos", "0 0 3");
+    light->SetAttribute("dir", "0 0 -1");
+    light->SetAttribute("directional", "true");
+    world->InsertFirstChild(light);
   }
-  std::string act = "  <actuator>\n";
+  tinyxml2::XMLElement* actuators = top->InsertNewChildElement("actuator");
   for (const std::string& jname : hinges) {
     auto it = servos.find(jname);
     if (it == servos.end())
       Fail({file, 0, jname},
            "revolute joint has no entry in robot.yaml limits (torque and velocity needed)");
     const UrdfServo& s = it->second;
-    act += fmt::format(
-        "    <general name=\"{0}\" joint=\"{0}\" gaintype=\"fixed\" gainprm=\"{1}\" "
-        "biastype=\"affine\" biasprm=\"0 -{1} -{2}\" forcelimited=\"true\" "
-        "forcerange=\"-{3} {3}\"/>\n",
-        jname, Num(s.kp), Num(s.kv), Num(s.torque_limit));
+    tinyxml2::XMLElement* g = actuators->InsertNewChildElement("general");
+    g->SetAttribute("name", jname.c_str());
+    g->SetAttribute("joint", jname.c_str());
+    g->SetAttribute("gaintype", "fixed");
+    g->SetAttribute("gainprm", Num(s.kp).c_str());
+    g->SetAttribute("biastype", "affine");
+    g->SetAttribute("biasprm", fmt::format("0 -{} -{}", Num(s.kp), Num(s.kv)).c_str());
+    g->SetAttribute("forcelimited", "true");
+    g->SetAttribute("forcerange", fmt::format("-{0} {0}", Num(s.torque_limit)).c_str());
   }
-  act += "  </actuator>\n";
-  const std::size_t end = xml.rfind("</mujoco>");
-  if (end == std::string::npos) Fail({file, 0, ""}, "unexpected MJCF from the URDF conversion");
-  xml.insert(end, act);
   const fs::path edited = temp.Make(".xml");
-  WriteText(edited, xml);
+  Save(xml, edited);
 
   // 4. Load the completed MJCF.
   mjModel* m = mj_loadXML(edited.string().c_str(), nullptr, err, sizeof(err));
