@@ -23,7 +23,7 @@ include(cmake/Modules.cmake)
 # Every src/wbmo/<module>/**.cc is compiled into wbmo_<module>; every
 # tests/<module>/*_test.cc into wbmo_<module>_tests.
 wbmo_module(common  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
-wbmo_module(mocap   DEPS wbmo_common)
+wbmo_module(mocap   DEPS wbmo_common LibXml2::LibXml2)
 wbmo_module(robot   DEPS wbmo_common mujoco::mujoco tinyxml2::tinyxml2)
 wbmo_module(retarget DEPS wbmo_mocap wbmo_robot)
 wbmo_module(promp   DEPS wbmo_common)

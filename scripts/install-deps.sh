@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs qhull
   libtinyxml2-dev                     # URDF import: edits the MJCF MuJoCo writes
+  libxml2-dev                         # MVNX reader (xmlTextReader)
   libnlopt-cxx-dev                    # NLopt with AGS (nlopt_cxx only)
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -56,6 +56,9 @@ const Broken kBroken[] = {
      {":45: <frame>", "frame index=2: <centerOfMass> must be in every normal frame or in none"}},
     {"mvnx_bad_attribute.mvnx",
      {":7: <subject>", "attribute 'frameRate': expected a quoted value"}},
+    {"mvnx_latin1_declared_utf8.mvnx",
+     {":2", "not valid UTF-8 (bytes 0xE9", "must declare it", "encoding=\"ISO-8859-1\""}},
+    {"mvnx_entity_declarations.mvnx", {":4: <!DOCTYPE>", "entity declarations are not supported"}},
 };
 
 TEST(BrokenFiles, EachGivesOneClearError) {

@@ -1,9 +1,13 @@
 #include "wbmo/mocap/mvnx.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "mocap/test_paths.h"
 #include "wbmo/common/error.h"
 #include "wbmo/mocap/bvh.h"
@@ -54,6 +58,62 @@ TEST(Mvnx, SmallVersion4FileWithCalibrationFramesAndNineValueCoM) {
   const Quat q = SegmentOrientation(rec, 1, 0);
   EXPECT_NEAR((q * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
   EXPECT_EQ(PointPosition(rec, ResolvePoint(rec, "Root/pTop", {}), 0), Vec3(0, 0, 1.5));
+}
+
+TEST(Mvnx, DeclaredLatin1EncodingIsDecodedToUtf8) {
+  // tiny_latin1.mvnx is tiny.mvnx declared encoding="ISO-8859-1" with Latin-1 bytes in a
+  // comment, the subject label, a segment label (also in a joint connector) and a point.
+  const Recording latin = ReadMvnx(test::MocapData("tiny_latin1.mvnx"));
+  const Recording tiny = ReadMvnx(test::MocapData("tiny.mvnx"));
+  EXPECT_EQ(latin.label, "tiny <test> caf\xC3\xA9");  // UTF-8 of "café"
+  ASSERT_EQ(latin.segments.size(), 2u);
+  EXPECT_EQ(latin.segments[1].name, "Ch\xC3\xAFld");
+  EXPECT_EQ(latin.segments[1].parent, 0);  // the connector names the decoded segment
+  ASSERT_EQ(latin.segments[0].points.size(), 1u);
+  EXPECT_EQ(latin.segments[0].points[0].name, "pT\xC3\xB6p");
+  EXPECT_EQ(latin.segments[0].points[0].offset, tiny.segments[0].points[0].offset);
+  ASSERT_EQ(latin.frames(), tiny.frames());
+  for (std::size_t s = 0; s < tiny.segments.size(); ++s) {
+    EXPECT_EQ(latin.position[s], tiny.position[s]);
+    EXPECT_EQ(latin.orientation[s], tiny.orientation[s]);
+  }
+  EXPECT_EQ(latin.com, tiny.com);
+}
+
+TEST(Mvnx, ErrorLinesBeyond65535AreExact) {
+  // libxml2 keeps element lines in 16 bits; the reader takes longer ones from the text nodes.
+  std::string text;
+  {
+    std::ifstream in(test::MocapData("tiny.mvnx"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::size_t frame = text.find("\t\t\t<frame time=\"33\"");
+  ASSERT_NE(frame, std::string::npos);
+  const int blank_lines = 70000;
+  text.insert(frame, std::string(blank_lines, '\n'));
+  const std::size_t pos = text.find("<position>0.2 0 1", frame);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 17, "<position>0.2 0 nan");
+  const auto file = TempFile("long.mvnx");
+  std::ofstream(file) << text;
+  // tiny.mvnx has that frame at line 45 and its <position> at 47.
+  const std::string err = ErrorOf([&] { ReadMvnx(file); });
+  EXPECT_NE(err.find(fmt::format("long.mvnx:{}: <position>", 47 + blank_lines)), std::string::npos)
+      << err;
+  // The same file with a mismatched end tag there, and cut off inside that <position>.
+  std::string mismatched = text;
+  mismatched.replace(mismatched.find("</position>", pos), 11, "</positon>");
+  std::ofstream(file) << mismatched;
+  EXPECT_NE(ErrorOf([&] { ReadMvnx(file); })
+                .find(fmt::format(":{}: </positon>: expected </position> (opened at line {})",
+                                  47 + blank_lines, 47 + blank_lines)),
+            std::string::npos);
+  std::ofstream(file) << text.substr(0, pos + 15);
+  EXPECT_NE(ErrorOf([&] { ReadMvnx(file); }).find("file ends inside <position>"),
+            std::string::npos);
+  std::filesystem::remove(file);
 }
 
 TEST(Mvnx, RealXsensRecording) {

@@ -14,8 +14,8 @@
 //                                9 numbers, of which the first 3 are the position)
 // Frames whose type is not "normal" (npose, tpose, tpose-isb, identity: calibration
 // poses) are skipped. MVN's world frame is already Z up, metres, right-handed.
-// The file is parsed in one streaming pass (xml_reader.h); only the numbers kept
-// are stored.
+// The file is parsed in one streaming pass (xml_reader.h: libxml2, the declared encoding
+// honoured, names and labels as UTF-8); only the numbers kept are stored.
 #pragma once
 
 #include <filesystem>

@@ -1,18 +1,23 @@
-// A small streaming XML tokenizer, enough for MVNX (no DTD, no namespaces processing).
+// A streaming XML reader for MVNX on libxml2's xmlTextReader.
 //
-// It reads the file through a fixed 1 MiB buffer and never holds more than the
-// current tag and the text of the current leaf element, so a recording of
-// several hundred MB is parsed in one pass without being loaded into memory.
-// Handles the XML declaration, comments, CDATA, DOCTYPE (without internal
-// subset), self-closing tags, single- or double-quoted attributes and the five
-// predefined entities plus numeric character references.
+// libxml2 reads the file in one pass and keeps only the path from the root to the current
+// node, so a recording of several hundred MB is parsed without being loaded into memory.
+// It honours the declared encoding (<?xml ... encoding="ISO-8859-1"?>, UTF-16 by its byte
+// order mark) and hands out UTF-8. Set up for untrusted files: no network, no external
+// entities or DTD loading, entities not substituted (only the five predefined ones and
+// character references are decoded; a document that declares its own entities is
+// rejected), libxml2's default depth and size limits, nothing printed to stderr.
 //
 // Every error names the file, the line and the element, e.g.
 //   kicking.mvnx:612: </frame>: expected </position> (opened at line 611)
+// libxml2's well-formedness errors become wbmo::Error at the line where libxml2 stopped.
+// Lines of elements are exact up to line 65534 (libxml2 stores them in 16 bits); beyond,
+// a line is that of the text before the tag, exact when tags are on lines of their own
+// or preceded by text on their line (as in MVNX).
 #pragma once
 
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,10 +31,14 @@ class XmlReader {
   enum class Token { kStart, kEnd, kEof };
 
   explicit XmlReader(const std::filesystem::path& file);
+  ~XmlReader();
+  XmlReader(const XmlReader&) = delete;
+  XmlReader& operator=(const XmlReader&) = delete;
 
   // Advances to the next start tag, end tag or the end of the file; character
   // data between tags is skipped (use ReadText() right after kStart to get it).
-  // A self-closing tag <a/> gives kStart and then kEnd.
+  // A self-closing tag <a/> gives kStart and then kEnd. An empty document (nothing, or
+  // no element at all) gives kEof.
   Token Next();
 
   // Current tag name (for kStart and kEnd) and its attributes (kStart).
@@ -52,24 +61,26 @@ class XmlReader {
   ErrorContext Where() const { return {file_.string(), tag_line_, "<" + name_ + ">"}; }
   const std::filesystem::path& file() const { return file_; }
 
+  // libxml2's state (reader, input file, first error); defined in xml_reader.cc.
+  struct Parser;
+
  private:
-  int Get();   // next character or -1 at end of file; counts lines
-  int Peek();  // next character without consuming it, or -1
-  bool Fill();
-  void Expect(const char* literal, const char* what);
-  void SkipUntil(const char* terminator, const char* what);
-  std::string ReadName();
-  void SkipSpaces();
-  void DecodeEntity(std::string* out);
+  // Reads the next node; returns its libxml2 node type, 0 at the end of the document. Throws the
+  // parser's error as wbmo::Error.
+  int Read();
+  // Throws the first error libxml2 reported.
+  [[noreturn]] void FailParse();
   [[noreturn]] void FailHere(const std::string& what) const;
+  // Updates line_ from the current text node; returns the line of the current element.
+  void TrackTextLine();
+  int ElementLine();
+  void ReadAttributes();
 
   std::filesystem::path file_;
-  std::ifstream in_;
-  std::vector<char> buf_;
-  std::size_t pos_ = 0;
-  std::size_t len_ = 0;
-  int line_ = 1;
+  std::unique_ptr<Parser> parser_;
+  int line_ = 1;  // line of the parser's last known position (the last text or tag seen)
   int tag_line_ = 0;
+  bool seen_element_ = false;
   std::string name_;
   std::vector<std::pair<std::string, std::string>> attrs_;
   std::vector<std::pair<std::string, int>> open_;  // open elements and their lines

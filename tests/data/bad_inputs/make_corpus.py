@@ -176,6 +176,23 @@ write(M, "version_5.mvnx", once(tiny, '<mvnx version="4">', '<mvnx version="5">'
 write(M, "no_normal_frames.mvnx", tiny.replace('type="normal"', 'type="tpose"'))
 write(M, "empty.mvnx", "")
 write(M, "bvh_renamed.mvnx", bvh())
+# Encodings and entities (libxml2 reader): Latin-1 bytes in a file declared UTF-8, an unknown
+# encoding, entity declarations (internal, nested "billion laughs", external file).
+write(M, "latin1_declared_utf8.mvnx",
+      once(tiny, "tiny &amp; synthetic", "tiny &amp; synth\u00e9tic").encode("latin-1"))
+write(M, "encoding_unknown.mvnx", once(tiny, 'encoding="UTF-8"', 'encoding="KOI-9"'))
+write(M, "entity_internal.mvnx",
+      once(once(tiny, '<mvnx version="4">', '<!DOCTYPE mvnx [<!ENTITY t "tiny">]>\n<mvnx version="4">'),
+           "tiny &amp; synthetic", "&t; &amp; synthetic"))
+laughs = "".join('<!ENTITY l%d "%s">\n' % (i, "&l%d;" % (i - 1) * 10 if i else "lol")
+                 for i in range(10))
+write(M, "entity_billion_laughs.mvnx",
+      once(once(tiny, '<mvnx version="4">', "<!DOCTYPE mvnx [\n" + laughs + ']>\n<mvnx version="4">'),
+           "tiny &amp; synthetic", "&l9;"))
+write(M, "entity_external_file.mvnx",
+      once(once(tiny, '<mvnx version="4">',
+                '<!DOCTYPE mvnx [<!ENTITY p SYSTEM "file:///etc/passwd">]>\n<mvnx version="4">'),
+           "tiny &amp; synthetic", "&p;"))
 
 # ---------------------------------------------------------------- experiment configs
 cfg = strip_comments(read("configs/lift_box.yaml"))
