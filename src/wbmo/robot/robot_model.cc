@@ -10,6 +10,7 @@
 
 #include "wbmo/common/error.h"
 #include "wbmo/common/yaml.h"
+#include "wbmo/robot/mjcf.h"
 #include "wbmo/robot/mujoco_messages.h"
 #include "wbmo/robot/robot_data.h"
 #include "wbmo/robot/urdf_import.h"
@@ -33,14 +34,8 @@ struct Point {
   int id = -1;
 };
 
-// mj_loadXML and mj_saveLastXML share MuJoCo's global "last model": one load at a time.
 // Heaviest plausible body of a robot, kg.
 constexpr double kMaxBodyMass = 1e4;
-
-std::mutex& MjLoadMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 int LineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
@@ -121,9 +116,11 @@ std::map<std::string, LimitSpec> ReadLimits(const YamlMap& y) {
 
 // Step 3: the MuJoCo model: MJCF directly; URDF converted (free joint + PD servos from the
 // limits, robot.yaml's frame names become sites on the bodies of the same name). The caller
-// owns the model.
+// owns the model. *mjcf: the model written back by MuJoCo under the same lock ("" when it
+// cannot be written; the exports say so).
 mjModel* LoadMujocoModel(const YamlMap& y, const fs::path& model_file,
-                         const std::map<std::string, LimitSpec>& limits, const SourceFiles& files) {
+                         const std::map<std::string, LimitSpec>& limits, const SourceFiles& files,
+                         std::string* mjcf) {
   std::string ext = model_file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -152,13 +149,15 @@ mjModel* LoadMujocoModel(const YamlMap& y, const fs::path& model_file,
       const YAML::Node n = fm.Node(role);
       if (n.IsScalar()) site_bodies.insert(n.as<std::string>());
     }
-    const std::lock_guard<std::mutex> lock(MjLoadMutex());
+    const std::lock_guard<std::mutex> lock(MujocoXmlMutex());
     raw = LoadUrdfAsMjcf(model_file, servos, site_bodies);
+    *mjcf = LastModelAsMjcf(raw, nullptr);
   } else {
     char err[1024] = "";
-    const std::lock_guard<std::mutex> lock(MjLoadMutex());
+    const std::lock_guard<std::mutex> lock(MujocoXmlMutex());
     raw = mj_loadXML(model_file.string().c_str(), nullptr, err, sizeof(err));
     if (!raw) Fail({files.model, 0, ""}, "MuJoCo cannot load the model: {}", err);
+    *mjcf = LastModelAsMjcf(raw, nullptr);
   }
   return raw;
 }
@@ -467,7 +466,7 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
 
   // The MuJoCo model and its checks.
   const std::map<std::string, LimitSpec> limits = ReadLimits(y);
-  r.model_.reset(LoadMujocoModel(y, r.model_file_, limits, files));
+  r.model_.reset(LoadMujocoModel(y, r.model_file_, limits, files, &r.mjcf_));
   mjModel* m = r.model_.get();
   CheckPhysics(m, files.model);
   const int root_body = FindRootBody(m, files.model);

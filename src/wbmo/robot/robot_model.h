@@ -103,6 +103,13 @@ class RobotModel {
   // Sum of the distances between consecutive chain points at home, m; throws if unknown.
   double ChainLength(const std::string& chain) const;
 
+  // The MuJoCo model as MJCF text, written back by MuJoCo right after loading it
+  // (mj_saveLastXML, robot/mjcf.h): one file with its <include>s inlined, a URDF robot's
+  // converted model, numbers with 6 significant digits; robot.yaml's torque limits for
+  // actuators without a forcerange are not in it. Empty when MuJoCo could not write it. For
+  // exports (sim/export.h).
+  const std::string& mjcf() const { return mjcf_; }
+
   const std::filesystem::path& yaml_file() const { return yaml_file_; }
   const std::filesystem::path& model_file() const { return model_file_; }
   const std::string& name() const { return name_; }
@@ -128,6 +135,7 @@ class RobotModel {
   Vec3 home_com_ = Vec3::Zero();
   std::filesystem::path yaml_file_;
   std::filesystem::path model_file_;
+  std::string mjcf_;
   std::string name_;
 };
 
