@@ -6,6 +6,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(mujoco REQUIRED)          # needs libqhull-dev installed
+find_package(tinyxml2 REQUIRED)        # keyframes.xml of `wbmo export` (sim/export.h)
 find_package(NLopt REQUIRED CONFIG NAMES NLopt PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)  # AGS: nlopt_cxx only
 if(WBMO_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -8,6 +8,7 @@ PACKAGES=(
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs qhull
   libnlopt-cxx-dev                    # NLopt with AGS (nlopt_cxx only)
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  libtinyxml2-dev                     # keyframes.xml of wbmo export
   libgtest-dev libgmock-dev libbenchmark-dev
   libalglib-dev                       # reference QP solver, tests only
   libopenmpi-dev openmpi-bin          # optional: campaign across hosts
