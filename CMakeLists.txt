@@ -13,6 +13,8 @@ option(WBMO_WERROR "Treat warnings as errors" ON)
 option(WBMO_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(WBMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WBMO_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# The Python module `import wbmo` (python/); its libraries are then built with -fPIC.
+option(WBMO_PYTHON "Build the Python module wbmo (pybind11)" ON)
 
 include(cmake/Warnings.cmake)
 include(cmake/Fuzz.cmake)
@@ -52,6 +54,8 @@ if(WBMO_BUILD_TESTS)
   enable_testing()
 endif()
 add_subdirectory(fuzz)
+# The Python module (python/CMakeLists.txt: build/<preset>/python/wbmo*.so, its tests, install).
+add_subdirectory(python)
 
 if(WBMO_BUILD_TESTS)
   enable_testing()

@@ -13,6 +13,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin          # optional: campaign across hosts
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 ffmpeg  # offscreen video
   python3 python3-matplotlib python3-numpy
+  pybind11-dev python3-dev python3-scipy  # the Python module (python/); scipy: examples/
   clang-14 libclang-rt-14-dev         # fuzz preset: libFuzzer (fuzz/run.sh, .ci/run)
 )
 
