@@ -59,9 +59,10 @@ class WeightsArg {
            "got {}",
            n, names, py::str(py::type::of(w).attr("__name__")).cast<std::string>());
     if (array_.ndim() != 1 || array_.size() != n)
-      Fail({"", 0, "weights"}, "expected an array of {} numbers ({}), got shape ({})", n, names,
-           fmt::join(std::vector<py::ssize_t>(array_.shape(), array_.shape() + array_.ndim()),
-                     ", "));
+      Fail({"", 0, "weights"}, "expected an array of {} numbers ({}), got shape {}", n, names,
+           py::repr(py::tuple(py::cast(std::vector<py::ssize_t>(
+                        array_.shape(), array_.shape() + array_.ndim()))))
+               .cast<std::string>());
     for (py::ssize_t i = 0; i < n; ++i)
       if (!std::isfinite(array_.data()[i]))
         Fail({"", 0, "weights"}, "{}: {} is not finite (weights must be finite)",
@@ -168,7 +169,7 @@ set's ProMP means with the whole-body QP controller in MuJoCo. What `wbmo rollou
 LiftBox(config, set='r_all')
   config: the experiment config (configs/lift_box.yaml; paths in it are relative to it).
   set: an initial set of Table I: r1..r4, r_all, s1..s5, s_all, all (see .sets).
-  Loading retargets the manifest's demonstrations and fits the sets' ProMPs (about a second).
+  Loading retargets the manifest's demonstrations and fits the sets' ProMPs (0.1-1 s).
   Raises wbmo.Error naming the file and key of a bad config, or listing the sets.
 
 The optimization vector x (Eq. 14, .variable_names): the 5 ProMP mean weights of waist_z
