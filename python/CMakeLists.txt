@@ -44,4 +44,12 @@ if(WBMO_BUILD_TESTS)
       TIMEOUT 300
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WBMO_BINARY=$<TARGET_FILE:wbmo>;WBMO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # examples/scipy_cobyla.py with 3 roll-outs each: it runs, and the first points and F of
+  # scipy's and our COBYLA agree (the script exits non-zero when F differs at the same x).
+  add_test(NAME python.example_scipy_cobyla
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/scipy_cobyla.py --budget 3)
+  set_tests_properties(python.example_scipy_cobyla PROPERTIES
+    TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "all 3 roll-outs are at the same points with the same F"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 endif()
