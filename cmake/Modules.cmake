@@ -17,6 +17,10 @@ function(wbmo_module name)
     endif()
   endforeach()
   add_library(wbmo_${name} STATIC ${sources})
+  # The Python module (python/) links these static libraries into a shared object.
+  if(WBMO_PYTHON)
+    set_target_properties(wbmo_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   target_include_directories(wbmo_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(wbmo_${name} PUBLIC ${ARG_DEPS} PRIVATE wbmo_warnings)
