@@ -52,8 +52,13 @@ YAML
 grep -q "<svg" tiny/report.html || fail "report.html has no inlined figure"
 module=$(find "$P" -name 'wbmo*.so' -print -quit)
 if [ -n "$module" ]; then
-  PYTHONPATH=$(dirname "$module") python3 -c "import wbmo; print(wbmo.__doc__ is not None)" \
-    > py.txt 2>&1 || fail "import wbmo: $(cat py.txt)"
+  # Debian's interpreter (the module is built for it); the shipped config from the install.
+  PYTHONPATH=$(dirname "$module") /usr/bin/python3 -c "
+import wbmo
+t = wbmo.LiftBox('$P/share/wbmo/configs/lift_box.yaml', set='all')
+r = t.evaluate(t.x0)
+print('all', 'feasible' if r['feasible'] else 'infeasible')" > py.txt 2>&1 || fail "import wbmo: $(cat py.txt)"
+  grep -q "^all feasible$" py.txt || fail "the installed module's roll-out of all: $(cat py.txt)"
 fi
 
 # 4. A consumer of the CMake package.
