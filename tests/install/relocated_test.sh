@@ -4,7 +4,8 @@
 #   2. no installed program holds the path of the source or the build tree;
 #   3. from T/elsewhere: `wbmo model info`, `wbmo rollout --set all`, a tiny `wbmo benchmark`
 #      and `wbmo plot` of it, and `import wbmo` when the Python module is built;
-#   4. a project using find_package(wbmo) and wbmo::wbmo configures, builds and runs.
+#   4. a project using find_package(wbmo) and wbmo::wbmo configures, builds and runs;
+#   5. `cpack` makes the .deb, which holds the program, the data and the CMake package.
 # Usage: relocated_test.sh BUILD_DIR SOURCE_DIR [--sanitized]
 #   --sanitized: the build uses ASan/UBSan: the consumer is built with them too, and step 2 is
 #   skipped (the sanitizers embed source locations; a sanitized build is not one to ship).
@@ -68,4 +69,13 @@ cmake -S "$source_dir/tests/install/consumer" -B consumer -DCMAKE_PREFIX_PATH="$
 cmake --build consumer -j2 >> consumer.log 2>&1 || fail "consumer build: $(tail -20 consumer.log)"
 ./consumer/wbmo_consumer "$P/share/wbmo/models/icub" > consumer.txt || fail "consumer run"
 grep -Eq "^icub mass [0-9.]+ kg$" consumer.txt || fail "consumer printed: $(cat consumer.txt)"
-echo "relocated_test: ok ($P)"
+# 5. The .deb (CPack) holds the same tree under /usr.
+(cd "$tmp" && cpack --config "$build/CPackConfig.cmake" > cpack.log 2>&1) || fail "cpack: $(tail -20 "$tmp/cpack.log")"
+deb=$(find "$tmp" -maxdepth 1 -name 'wbmo_*.deb' -print -quit)
+[ -n "$deb" ] || fail "cpack wrote no .deb"
+dpkg-deb -f "$deb" Package | grep -qx wbmo || fail "$deb: not the wbmo package"
+dpkg-deb -c "$deb" > deb.txt
+for f in ./usr/bin/wbmo ./usr/share/wbmo/configs/lift_box.yaml ./usr/lib/cmake/wbmo/wbmoConfig.cmake; do
+  grep -q " $f\$" deb.txt || fail "$deb has no $f"
+done
+echo "relocated_test: ok ($P, $(basename "$deb"))"
