@@ -12,6 +12,11 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Installing (and cpack) never rebuilds: build first. Otherwise cpack's "preinstall" builds
+# `all`, and the install test, which runs cpack, would relink the binaries that the tests
+# running beside it are executing (seen: "wbmo: Permission denied" mid-link under ASan).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
+
 file(WRITE "${PROJECT_BINARY_DIR}/wbmo-data-dir" "${PROJECT_SOURCE_DIR}\n")
 
 # wbmo::wbmo: every module (a consumer links this one target).
