@@ -60,8 +60,8 @@ class WeightsArg {
            n, names, py::str(py::type::of(w).attr("__name__")).cast<std::string>());
     if (array_.ndim() != 1 || array_.size() != n)
       Fail({"", 0, "weights"}, "expected an array of {} numbers ({}), got shape {}", n, names,
-           py::repr(py::tuple(py::cast(std::vector<py::ssize_t>(
-                        array_.shape(), array_.shape() + array_.ndim()))))
+           py::repr(py::tuple(py::cast(
+                        std::vector<py::ssize_t>(array_.shape(), array_.shape() + array_.ndim()))))
                .cast<std::string>());
     for (py::ssize_t i = 0; i < n; ++i)
       if (!std::isfinite(array_.data()[i]))

@@ -226,16 +226,23 @@ g06, g07, g09, g10 (CEC 2006), sphere, quadratic, tr2, p240, p241, hb, ball2d, h
              return TestProblemHandle{name};
            }),
            py::arg("name"))
-      .def_readonly("name", &TestProblemHandle::name)
-      .def_property_readonly("lower", [](const TestProblemHandle& p) { return p.Make()->lower(); })
-      .def_property_readonly("upper", [](const TestProblemHandle& p) { return p.Make()->upper(); })
+      .def_readonly("name", &TestProblemHandle::name, "the problem's name")
+      .def_property_readonly(
+          "lower", [](const TestProblemHandle& p) { return p.Make()->lower(); },
+          "lower bounds (n,)")
+      .def_property_readonly(
+          "upper", [](const TestProblemHandle& p) { return p.Make()->upper(); },
+          "upper bounds (n,)")
       .def_property_readonly(
           "constraint_names",
-          [](const TestProblemHandle& p) { return p.Make()->constraint_names(); })
+          [](const TestProblemHandle& p) { return p.Make()->constraint_names(); },
+          "one name per constraint g_j (g <= 0 is feasible)")
       .def_property_readonly(
           "f_opt", [](const TestProblemHandle& p) { return p.Make()->f_opt(); },
           "the known optimum")
-      .def_property_readonly("x_opt", [](const TestProblemHandle& p) { return p.Make()->x_opt(); })
+      .def_property_readonly(
+          "x_opt", [](const TestProblemHandle& p) { return p.Make()->x_opt(); },
+          "a known minimizer")
       .def_property_readonly(
           "x0", [](const TestProblemHandle& p) { return p.Make()->x_feasible(); },
           "the documented feasible start (`--start feasible`)")

@@ -102,7 +102,7 @@ void BindRng(py::module_& m) {
 own uniforms and normals): the same seed gives the numbers the CLI and the optimizers draw.
 Pass one Rng to several calls to continue its stream; pass an int seed for a fresh one.)doc")
       .def(py::init<std::uint64_t>(), py::arg("seed"))
-      .def_property_readonly("seed", &Rng::seed)
+      .def_property_readonly("seed", &Rng::seed, "the seed it was made with")
       .def("uniform", py::overload_cast<>(&Rng::Uniform), "uniform in [0, 1)")
       .def("normal", &Rng::Normal, "standard normal N(0, 1)")
       .def("__repr__", [](const Rng& r) { return fmt::format("<wbmo.Rng seed {}>", r.seed()); });

@@ -78,7 +78,8 @@ robot_positions are the robot's references in its world frame (floor, midway bet
 soles at home, X forward, Z up), human_positions the human's in the demonstration's floor
 frame, unscaled; both 3 x N arrays in m (views, no copies). The CSV form (save/load) is the
 one `wbmo retarget --out` writes and `wbmo promp fit` reads.)doc")
-      .def_readonly("id", &Demonstration::id)
+      .def_readonly("id", &Demonstration::id,
+                    "name: the manifest id (r1, s3, ...) or the file stem")
       .def_readonly("source", &Demonstration::source, "recording file")
       .def_readonly("robot", &Demonstration::robot, "robot name")
       .def_readonly("group", &Demonstration::group, "'straight', 'bent' or '' (no manifest)")

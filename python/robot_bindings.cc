@@ -33,7 +33,7 @@ N m, kg.)doc")
           R"doc(Loads a robot from its folder or its robot.yaml (e.g. 'models/icub').
 
 Raises: wbmo.Error naming the file, line and key of what is wrong.)doc")
-      .def_property_readonly("name", &RobotModel::name)
+      .def_property_readonly("name", &RobotModel::name, "robot name (robot.yaml)")
       .def_property_readonly("yaml_file", &RobotModel::yaml_file, "the robot.yaml read")
       .def_property_readonly("model_file", &RobotModel::model_file, "the MJCF/URDF it names")
       .def_property_readonly("nq", &RobotModel::nq, "MuJoCo qpos size (floating base included)")
