@@ -148,14 +148,15 @@ py::dict EvaluationDict(const LiftBox& b, const task::Evaluation& e, const Vec& 
   return d;
 }
 
-py::dict Evaluate(const LiftBox& b, const py::object& w, bool with_log) {
+py::dict Evaluate(const LiftBox& b, const py::object& w, bool with_log, bool early_stop) {
   const WeightsArg arg(*b.task, b.set, w);
   const Eigen::Map<const Vec> x = arg.x();
   task::Evaluation e;
   task::LiftBoxLog log;
   {
     py::gil_scoped_release release;
-    e = b.task->Evaluate(b.set, x, with_log ? &log : nullptr);
+    e = b.task->Evaluate(b.set, x, with_log ? &log : nullptr,
+                         early_stop ? task::EarlyStop::kWhenInfeasible : task::EarlyStop::kOff);
   }
   py::dict d = EvaluationDict(b, e, Vec(x));
   if (with_log) d["log"] = LogDict(std::move(log));
@@ -186,7 +187,9 @@ threads evaluate in parallel; thread-safe):
   margin            {name: value} of the same
   feasible          every margin <= 0
   reason            '' when feasible, else why not (the CLI's text)
-  outcome           'completed', 'fell', 'qp_failed' or 'sim_unstable'
+  outcome           'completed', 'fell', 'qp_failed', 'sim_unstable' or 'stopped'
+                    (early_stop=True: ended once a standing margin was > 0, the verdict
+                    infeasible being certain; what the CMA-ES asks for its offspring)
   steps, planned_steps, grasp_step  control ticks (200 Hz) simulated, planned, of the grasp
   sim_seconds, wall_seconds
   x                 the evaluated weights; weights_outside_bounds: their names outside Eq. 14
@@ -227,6 +230,7 @@ void BindLiftBox(py::module_& m) {
           },
           py::arg("set"), "the same loaded task for another initial set (nothing is reloaded)")
       .def("evaluate", &Evaluate, py::arg("w") = py::none(), py::arg("log") = true,
+           py::arg("early_stop") = false,
            "One roll-out with weights w: a dict with F, margins, feasible, reason, log (see "
            "help(wbmo.LiftBox)).")
       .def(

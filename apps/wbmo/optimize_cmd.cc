@@ -75,6 +75,7 @@ struct OptimizeOptions {
   std::optional<double> xtol_rel;
   std::optional<double> ftol_rel;
   double rel_tol = 1e-4;
+  bool no_early_stop = false;
   bool no_progress = false;
   bool json = false;
 };
@@ -190,6 +191,7 @@ void RunOnce(const OptimizeOptions& o, const ProblemChoice& c) {
   spec.options.feasibility_tolerance = o.feasibility_tol;
   spec.options.xtol_rel = o.xtol_rel;
   spec.options.ftol_rel = o.ftol_rel;
+  spec.options.early_stop = !o.no_early_stop;
   // The campaign's progress display for one unit: evaluations so far and the best feasible f.
   const int mode = ProgressCode(o);
   bench::Progress bar(mode == 1 ? bench::ProgressMode::kBar : bench::ProgressMode::kQuiet, stderr,
@@ -236,6 +238,7 @@ bench::CampaignSpec MakeCampaignSpec(const OptimizeOptions& o, const ProblemChoi
   a.xtol_rel = o.xtol_rel;
   a.ftol_rel = o.ftol_rel;
   a.sigma_tolerance = o.sigma_tol;
+  a.early_stop = !o.no_early_stop;
   bench::CampaignSpec spec;
   spec.algorithms = {a};
   spec.feasibility_tolerance = o.feasibility_tol;
@@ -441,6 +444,9 @@ void AddOptimizeCommand(CLI::App& root) {
       ->check(NumberIn(0.0, 1.0));
   cmd->add_option("--rel-tol", o->rel_tol, "success: |F* - f_opt| <= rel-tol |f_opt| (1e-4)")
       ->check(NumberIn(0.0, 1.0, true));
+  cmd->add_flag("--no-early-stop", o->no_early_stop,
+               "CMA-ES: simulate infeasible offspring to the end (default: stop them once "
+               "infeasible for good)");
   cmd->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->callback([o] { Run(*o); });

@@ -99,6 +99,12 @@ TEST(Campaign, SpecErrorsNameTheKey) {
   EXPECT_EQ(ok.algorithms[0].Seeds().size(), 30u);
   EXPECT_EQ(ok.algorithms[0].Seeds().back(), 30u);
   EXPECT_DOUBLE_EQ(*ok.algorithms[0].initial_step, 0.1);
+  EXPECT_TRUE(ok.algorithms[0].early_stop);  // the default
+  const CampaignSpec off = parse("algorithms:\n  - {name: ccmaes, budget: 5, early_stop: false}\n");
+  EXPECT_FALSE(off.algorithms[0].early_stop);
+  EXPECT_NE(off.ResultDefiningJson(), ok.ResultDefiningJson());
+  EXPECT_THAT([&] { parse("algorithms:\n  - {name: ccmaes, budget: 5, early_stop: maybe}\n"); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("early_stop")));
 }
 
 TEST(Campaign, HashCoversProblemAndAlgorithmsOnly) {

@@ -191,6 +191,51 @@ TEST(OnePlusOneCmaesOptimizer, ReproduciblePerSeed) {
   EXPECT_NE(a.entries[5].x, c.entries[5].x);
 }
 
+// Counts which of the two evaluations an optimizer asks for (g06 underneath).
+class CountingProblem : public Problem {
+ public:
+  CountingProblem() : p_(MakeTestProblem("g06")) {}
+  std::string name() const override { return "counting"; }
+  Vec lower() const override { return p_->lower(); }
+  Vec upper() const override { return p_->upper(); }
+  std::vector<std::string> constraint_names() const override { return p_->constraint_names(); }
+  Evaluation Evaluate(const Vec& x) override {
+    ++graded;
+    return p_->Evaluate(x);
+  }
+  Evaluation EvaluateVerdict(const Vec& x) override {
+    ++verdicts;
+    return p_->Evaluate(x);
+  }
+  const TestProblem& problem() const { return *p_; }
+  int graded = 0, verdicts = 0;
+
+ private:
+  std::unique_ptr<TestProblem> p_;
+};
+
+// The CMA-ES needs F_initial like every algorithm (x0 graded) and only the verdict of its
+// offspring; with early_stop off, or for COBYLA, every evaluation is graded.
+TEST(OnePlusOneCmaesOptimizer, AsksOnlyForTheVerdictOfItsOffspring) {
+  for (const bool early_stop : {true, false}) {
+    CountingProblem p;
+    Options o;
+    o.budget = 50;
+    o.early_stop = early_stop;
+    const Result r = OnePlusOneCmaesOptimizer().Minimize(p, p.problem().x_feasible(), o);
+    EXPECT_EQ(r.evaluations, 50);
+    EXPECT_EQ(p.graded, early_stop ? 1 : 50) << early_stop;
+    EXPECT_EQ(p.verdicts, early_stop ? 49 : 0) << early_stop;
+  }
+  CountingProblem p;
+  Options o;
+  o.budget = 30;
+  const Result r = MakeOptimizer("cobyla")->Minimize(p, p.problem().x_feasible(), o);
+  EXPECT_EQ(p.verdicts, 0);
+  EXPECT_EQ(p.graded, r.evaluations);
+  EXPECT_GT(r.evaluations, 1);
+}
+
 TEST(OnePlusOneCmaesOptimizer, StopsWhenSigmaBelowTolerance) {
   auto p = MakeTestProblem("quadratic");
   OnePlusOneCmaesOptimizer opt;

@@ -271,5 +271,53 @@ TEST(DirectionalMargins, PostureMarginOnlyWithThePostureLimit) {
   EXPECT_EQ(ComputeMargins(log, MarginOptions{}).size(), 9);
 }
 
+TEST(StandingViolatedAt, FiresAtTheTickAStandingMarginTurnsPositive) {
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  const MarginOptions o;  // directional
+  for (int k = 0; k < log.rollout.steps; ++k) {
+    SetSupport(&log, k, 0.0, 0.0);
+    EXPECT_FALSE(StandingViolatedAt(log, k, o)) << k;
+  }
+  SetSupport(&log, 40, 0.081, 0.0);  // 1 mm beyond the front edge
+  EXPECT_TRUE(StandingViolatedAt(log, 40, o));
+  EXPECT_FALSE(StandingViolatedAt(log, 39, o));
+  SetSupport(&log, 40, 0.08, 0.0);  // on the edge: a margin of 0 is satisfied
+  EXPECT_FALSE(StandingViolatedAt(log, 40, o));
+  SetSupport(&log, 41, 0.0, -0.1001);  // right
+  EXPECT_TRUE(StandingViolatedAt(log, 41, o));
+  log.air_time[42] = o.max_foot_air_time + 1e-3;
+  EXPECT_TRUE(StandingViolatedAt(log, 42, o));
+  log.p_waist(43, 2) = o.min_waist_height - 1e-3;
+  EXPECT_TRUE(StandingViolatedAt(log, 43, o));
+  log.waist_tilt[44] = 0.5;
+  EXPECT_FALSE(StandingViolatedAt(log, 44, o));  // no posture limit
+  MarginOptions posture = o;
+  posture.max_waist_tilt = 0.4;
+  EXPECT_TRUE(StandingViolatedAt(log, 44, posture));
+  // The combined form: the CoM's signed distance to the polygon.
+  EXPECT_FALSE(StandingViolatedAt(log, 40, kOptions));  // com_outside -0.02 there
+  log.com_outside[40] = 1e-4;
+  EXPECT_TRUE(StandingViolatedAt(log, 40, kOptions));
+}
+
+TEST(Margins, AStoppedRollOutKeepsItsViolationWithoutAFallPenalty) {
+  LiftBoxLog log = SyntheticLog(100, 0.25, 0.20, 0.5);
+  const MarginOptions o;
+  for (int k = 0; k < log.rollout.steps; ++k) SetSupport(&log, k, 0.0, 0.0);
+  SetSupport(&log, 15, 0.09, 0.0);  // 1 cm ahead of the front edge at tick 15
+  const Vec whole = ComputeMargins(log, o);
+  log.rollout.steps = 16;  // stopped one tick later (tick 16 not recorded)
+  log.rollout.outcome = sim::Outcome::kStopped;
+  const Vec g = ComputeMargins(log, o);
+  EXPECT_DOUBLE_EQ(g[0], 0.01);  // front: the same violation as in the whole roll-out
+  EXPECT_DOUBLE_EQ(whole[0], 0.01);
+  EXPECT_GT(g[6], 0.0);           // grasp not yet reached at tick 15
+  EXPECT_LT(whole[6], 0.0);       // (reached later in the whole roll-out)
+  EXPECT_DOUBLE_EQ(g[8], -1.0);   // not a QP failure
+  const Evaluation e = Summarize(log, Vec::Ones(2), o, false);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_EQ(e.outcome, sim::Outcome::kStopped);
+}
+
 }  // namespace
 }  // namespace wbmo::task

@@ -3,6 +3,7 @@
 // absurd references, bad channels.
 #include "wbmo/task/lift_box/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gmock/gmock.h>
@@ -141,6 +142,41 @@ TEST(LiftBoxReferences, BadChannelsAreErrors) {
   const promp::ProMP& p = t.Set("synthetic").promp;
   EXPECT_THROW(ok.Prepare(&p, Vec::Zero(3), &log), Error);
   EXPECT_THROW(make({{"Waist", 2, 9}}).Prepare(&p, p.weights(), &log), Error);
+}
+
+// Early stop (simulation.h, "Verdict only"): a feasible roll-out is the same bit for bit; an
+// infeasible one whose CoM leaves the support ends as kStopped, sooner, with the same verdict
+// and the violated support margin still > 0.
+TEST(LiftBoxWorker, EarlyStopEndsOnlyInfeasibleRollOutsAndKeepsTheirVerdict) {
+  const auto& t = *Synthetic();
+  LiftBoxWorker worker(Synthetic());
+  const Vec x0 = t.StartPoint("synthetic");
+  const Evaluation a = worker.Evaluate("synthetic", x0);
+  const Evaluation b = worker.Evaluate("synthetic", x0, EarlyStop::kWhenInfeasible);
+  ASSERT_TRUE(a.feasible) << a.reason;
+  EXPECT_EQ(b.cost, a.cost);
+  EXPECT_EQ(b.margins, a.margins);
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.outcome, sim::Outcome::kCompleted);
+  // Lean the CoM forward step by step until the early-stopped roll-out is stopped.
+  bool stopped = false;
+  for (double lean = 0.02; lean <= 0.3 && !stopped; lean += 0.02) {
+    Vec x = x0;
+    x.tail(5).array() += lean;
+    const Evaluation whole = worker.Evaluate("synthetic", x);
+    const Evaluation cut = worker.Evaluate("synthetic", x, EarlyStop::kWhenInfeasible);
+    EXPECT_EQ(cut.feasible, whole.feasible) << lean;
+    if (cut.outcome != sim::Outcome::kStopped) continue;
+    stopped = true;
+    EXPECT_FALSE(whole.feasible);
+    EXPECT_LT(cut.steps, whole.steps);
+    EXPECT_THAT(cut.reason, HasSubstr("stopped at t = "));
+    EXPECT_GT(std::max({cut.margin("front"), cut.margin("back"), cut.margin("left"),
+                        cut.margin("right")}),
+              0.0);
+    EXPECT_LT(cut.sim_seconds, whole.sim_seconds);
+  }
+  EXPECT_TRUE(stopped) << "no lean made the early-stopped roll-out stop";
 }
 
 }  // namespace

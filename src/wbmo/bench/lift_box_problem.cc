@@ -34,7 +34,15 @@ LiftBoxProblem::LiftBoxProblem(std::shared_ptr<const task::LiftBoxTask> task, st
 }
 
 optim::Evaluation LiftBoxProblem::Evaluate(const Vec& x) {
-  last_ = worker_.Evaluate(set_, x);
+  return Evaluate(x, task::EarlyStop::kOff);
+}
+
+optim::Evaluation LiftBoxProblem::EvaluateVerdict(const Vec& x) {
+  return Evaluate(x, task::EarlyStop::kWhenInfeasible);
+}
+
+optim::Evaluation LiftBoxProblem::Evaluate(const Vec& x, task::EarlyStop early_stop) {
+  last_ = worker_.Evaluate(set_, x, early_stop);
   optim::Evaluation e;
   e.f = last_.cost;
   e.g = last_.margins;

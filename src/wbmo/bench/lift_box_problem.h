@@ -38,12 +38,17 @@ class LiftBoxProblem : public optim::Problem {
   // f = F (Eq. 13), g = the four margins (task/lift_box.h). Keeps the task's Evaluation
   // (last()) and the roll-out log (log()).
   optim::Evaluation Evaluate(const Vec& x) override;
+  // The same roll-out ended once a standing margin is > 0 (task::EarlyStop::kWhenInfeasible):
+  // feasible roll-outs are unchanged.
+  optim::Evaluation EvaluateVerdict(const Vec& x) override;
 
   const std::string& set() const { return set_; }
   const task::Evaluation& last() const { return last_; }
   const task::LiftBoxLog& log() const { return worker_.log(); }
 
  private:
+  optim::Evaluation Evaluate(const Vec& x, task::EarlyStop early_stop);
+
   std::shared_ptr<const task::LiftBoxTask> task_;
   std::string set_;
   task::LiftBoxWorker worker_;

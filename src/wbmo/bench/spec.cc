@@ -29,6 +29,7 @@ json CampaignSpec::ResultDefiningJson() const {
     j["xtol_rel"] = a.xtol_rel ? json(*a.xtol_rel) : json(nullptr);
     j["ftol_rel"] = a.ftol_rel ? json(*a.ftol_rel) : json(nullptr);
     j["sigma_tolerance"] = a.sigma_tolerance ? json(*a.sigma_tolerance) : json(nullptr);
+    j["early_stop"] = a.early_stop;
     algs.push_back(j);
   }
   return {{"algorithms", algs}, {"feasibility_tolerance", feasibility_tolerance}};
@@ -81,6 +82,7 @@ CampaignSpec ParseCampaignSpec(const YamlMap& m) {
     if (a.Has("xtol_rel")) s.xtol_rel = a.GetInRange("xtol_rel", 0.0, 1.0);
     if (a.Has("ftol_rel")) s.ftol_rel = a.GetInRange("ftol_rel", 0.0, 1.0);
     if (a.Has("sigma_tolerance")) s.sigma_tolerance = a.GetInRange("sigma_tolerance", 0.0, 1.0);
+    s.early_stop = a.Get<bool>("early_stop", true);
     a.Finish();
     spec.algorithms.push_back(std::move(s));
   }

@@ -14,7 +14,8 @@
 // K in [1, kMaxBudget], runs in [1, kMaxRuns] (seeds first_seed .. first_seed + runs - 1;
 // first_seed in [0, kMaxFirstSeed], default 1),
 // initial_step (CMA-ES sigma_0 / NLopt initial step, relative to the bound range), xtol_rel,
-// ftol_rel (NLopt stopping tolerances), sigma_tolerance (CMA-ES).
+// ftol_rel (NLopt stopping tolerances), sigma_tolerance (CMA-ES), early_stop (default true:
+// the CMA-ES's infeasible offspring end once their verdict is certain; optim::Options).
 #pragma once
 
 #include <cstdint>
@@ -46,6 +47,7 @@ struct AlgorithmSpec {
   std::optional<double> xtol_rel;
   std::optional<double> ftol_rel;
   std::optional<double> sigma_tolerance;
+  bool early_stop = true;  // optim::Options::early_stop
 
   std::vector<std::uint64_t> Seeds() const;
 };

@@ -120,6 +120,7 @@ json RunUnit(const Unit& unit, const CampaignSpec& spec, const ProblemSource& so
   rs.options.xtol_rel = alg.xtol_rel;
   rs.options.ftol_rel = alg.ftol_rel;
   if (alg.sigma_tolerance) rs.options.sigma_tolerance = *alg.sigma_tolerance;
+  rs.options.early_stop = alg.early_stop;
   rs.options.feasibility_tolerance = spec.feasibility_tolerance;
   if (on_evaluation)
     rs.options.on_evaluation = [&](const optim::HistoryEntry&, int) { on_evaluation(); };

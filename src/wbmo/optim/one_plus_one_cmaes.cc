@@ -207,7 +207,8 @@ Result OnePlusOneCmaesOptimizer::Minimize(Problem& problem, const Vec& x0, const
       if (!y)
         return finish(Status::kFailed,
                       "no offspring inside the bounds in 100000 consecutive draws");
-      const HistoryEntry* e = ledger.Evaluate(*y);
+      // Tell needs f only of a feasible offspring and the violated set of an infeasible one.
+      const HistoryEntry* e = ledger.Evaluate(*y, BudgetedEvaluator::Detail::kVerdict);
       es.Tell({e->f, e->g});
     }
   } catch (const std::exception& ex) {

@@ -111,7 +111,10 @@ class OnePlusOneCmaes {
 
 // The Optimizer driving OnePlusOneCmaes on a Problem ("ccmaes"). sigma_0 = initial_step
 // (default 0.1); stops on budget, sigma < sigma_tolerance or stop_value; refuses an infeasible
-// x0 with Status::kInfeasibleStart after evaluating it (1 evaluation).
+// x0 with Status::kInfeasibleStart after evaluating it (1 evaluation). x0 is evaluated with
+// Problem::Evaluate (its F is every algorithm's F_initial), the offspring with
+// Problem::EvaluateVerdict (Options::early_stop): an infeasible offspring's violated set is then
+// the constraints violated when the problem stopped it.
 class OnePlusOneCmaesOptimizer : public Optimizer {
  public:
   std::string name() const override { return "ccmaes"; }

@@ -141,6 +141,7 @@ BudgetedEvaluator::BudgetedEvaluator(Problem* problem, const Options& options, H
     : problem_(problem),
       budget_(options.budget),
       seed_(options.seed),
+      early_stop_(options.early_stop),
       callback_(options.on_evaluation),
       history_(history ? history : &own_history_),
       m_(problem->num_constraints()),
@@ -150,9 +151,10 @@ BudgetedEvaluator::BudgetedEvaluator(Problem* problem, const Options& options, H
   history_->constraint_names = problem->constraint_names();
 }
 
-const HistoryEntry* BudgetedEvaluator::Evaluate(const Vec& x) {
+const HistoryEntry* BudgetedEvaluator::Evaluate(const Vec& x, Detail detail) {
   if (exhausted()) return nullptr;
-  Evaluation e = problem_->Evaluate(x);
+  Evaluation e = detail == Detail::kVerdict && early_stop_ ? problem_->EvaluateVerdict(x)
+                                                           : problem_->Evaluate(x);
   if (e.g.size() != m_)
     throw Error(fmt::format("problem '{}' returned {} constraint values, expected {}",
                             problem_->name(), e.g.size(), m_));

@@ -54,6 +54,12 @@ class Problem {
   virtual std::vector<std::string> variable_names() const;
   // f and g at x (lower <= x <= upper). May throw; the optimizer then stops with Status::kFailed.
   virtual Evaluation Evaluate(const Vec& x) = 0;
+  // The same for a caller that uses f and g only when x is feasible and, when it is not, only
+  // that it is and which g_j > 0 (the constrained (1+1)-CMA-ES): the problem may end the
+  // evaluation as soon as the verdict "infeasible" is certain and return the f and g of the
+  // shorter evaluation, with at least one g_j > 0. A feasible x must give Evaluate(x).
+  // Default: Evaluate(x).
+  virtual Evaluation EvaluateVerdict(const Vec& x) { return Evaluate(x); }
 
   int dimension() const { return static_cast<int>(lower().size()); }
   int num_constraints() const { return static_cast<int>(constraint_names().size()); }
@@ -130,6 +136,9 @@ struct Options {
   double feasibility_tolerance = 0.0;
   // Stop when a feasible f <= stop_value is found (NLopt stopval; CMA-ES the same test).
   std::optional<double> stop_value;
+  // Optimizers that use only the verdict of an infeasible point (the CMA-ES) evaluate their
+  // offspring with Problem::EvaluateVerdict; false: every evaluation is Problem::Evaluate.
+  bool early_stop = true;
   // Extra NLopt algorithm parameters (nlopt_set_param), e.g. {"population", 40} for ISRES.
   std::map<std::string, double> nlopt_params;
   EvaluationCallback on_evaluation;
@@ -182,11 +191,16 @@ class BudgetedEvaluator {
   // The History entry of the best feasible point (requires any_feasible()).
   const HistoryEntry& best_feasible() const { return history_->entries[best_feasible_]; }
 
+  // What an evaluation must deliver.
+  enum class Detail {
+    kGraded,   // Problem::Evaluate: f and every g exact
+    kVerdict,  // Problem::EvaluateVerdict when Options::early_stop, else Problem::Evaluate
+  };
   // One Problem evaluation of x, recorded as the next History entry (the pointer stays valid
   // until the next Evaluate); nullptr (and no evaluation) when the budget is spent. Throws
   // wbmo::Error when the problem returns a g of the wrong size; exceptions of Problem::Evaluate
   // propagate.
-  const HistoryEntry* Evaluate(const Vec& x);
+  const HistoryEntry* Evaluate(const Vec& x, Detail detail = Detail::kGraded);
 
   // Result with everything the ledger knows (status and reason from the caller). A run that
   // ended with converged/budget_exhausted but found no feasible point becomes
@@ -197,6 +211,7 @@ class BudgetedEvaluator {
   Problem* problem_;
   int budget_;
   std::uint64_t seed_;
+  bool early_stop_;
   EvaluationCallback callback_;
   History own_history_;
   History* history_;

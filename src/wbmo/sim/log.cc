@@ -12,6 +12,8 @@ const char* OutcomeName(Outcome outcome) {
       return "qp_failed";
     case Outcome::kSimUnstable:
       return "sim_unstable";
+    case Outcome::kStopped:
+      return "stopped";
   }
   return "unknown";
 }

@@ -24,6 +24,9 @@ enum class Outcome : int {
   kFell = 1,         // the observer found the robot no longer standing (sim::Observer)
   kQpFailed = 2,     // the controller reported a failed QP
   kSimUnstable = 3,  // MuJoCo warned (bad qacc, contact overflow, ...) or the state diverged
+  kStopped = 4,      // the observer ended a roll-out whose verdict was already decided (an
+                     // evaluation that needs only the verdict, e.g. a constraint violated for
+                     // good: task/lift_box/simulation.h)
 };
 const char* OutcomeName(Outcome outcome);
 

@@ -207,7 +207,7 @@ void LiftBoxTask::FullWeights(const InitialSet& set, const Eigen::Ref<const Vec>
 }
 
 Evaluation LiftBoxTask::Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x,
-                                 LiftBoxLog* log) const {
+                                 LiftBoxLog* log, EarlyStop early_stop) const {
   std::unique_ptr<LiftBoxWorker> worker;
   {
     std::lock_guard<std::mutex> lock(pool_->mutex);
@@ -217,7 +217,7 @@ Evaluation LiftBoxTask::Evaluate(const std::string& set, const Eigen::Ref<const 
     }
   }
   if (!worker) worker = std::make_unique<LiftBoxWorker>(this);
-  Evaluation e = worker->Evaluate(set, x);
+  Evaluation e = worker->Evaluate(set, x, early_stop);
   if (log) *log = worker->log();
   std::lock_guard<std::mutex> lock(pool_->mutex);
   pool_->idle.push_back(std::move(worker));
@@ -244,15 +244,19 @@ LiftBoxWorker::LiftBoxWorker(const LiftBoxTask* task) : task_(task) {
 
 LiftBoxWorker::~LiftBoxWorker() = default;
 
-Evaluation LiftBoxWorker::Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x) {
-  return Evaluate(task_->Set(set), x);
+Evaluation LiftBoxWorker::Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x,
+                                   EarlyStop early_stop) {
+  return Evaluate(task_->Set(set), x, early_stop);
 }
 
-Evaluation LiftBoxWorker::Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x) {
+Evaluation LiftBoxWorker::Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x,
+                                   EarlyStop early_stop) {
   task_->FullWeights(set, x, &w_);
   log_.Allocate(rollout_->planned_steps(), static_cast<int>(task_->channels().size()));
   references_->Prepare(&set.promp, w_, &log_);
-  observer_->Prepare(&log_);
+  observer_->Prepare(&log_, early_stop == EarlyStop::kWhenInfeasible
+                                ? &task_->margin_options()
+                                : nullptr);
   rollout_->Run(references_.get(), observer_.get(), &log_.rollout);
   return Summarize(log_, task_->joint_weights(), task_->margin_options(),
                    task_->config().count_limit_torques);

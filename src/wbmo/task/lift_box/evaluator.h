@@ -25,6 +25,13 @@
 
 namespace wbmo::task {
 
+// How far a roll-out runs (simulation.h, "Verdict only").
+enum class EarlyStop {
+  kOff,              // to the end (or a fall): every margin graded, for COBYLA and AGS
+  kWhenInfeasible,   // also ends once a standing margin is > 0 (sim::Outcome::kStopped): for
+                     // callers that need F and the margins only of feasible roll-outs
+};
+
 struct Evaluation {
   double cost = 0.0;  // F, Eq. 13
   Vec margins;        // margin_names order, <= 0 feasible
@@ -114,7 +121,7 @@ class LiftBoxTask {
   // Thread-safe evaluation through a pool of workers (created on demand, one per concurrent
   // caller, reused). Deterministic: the result does not depend on which worker runs it.
   Evaluation Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x,
-                      LiftBoxLog* log = nullptr) const;
+                      LiftBoxLog* log = nullptr, EarlyStop early_stop = EarlyStop::kOff) const;
 
  private:
   struct Pool;
@@ -144,8 +151,10 @@ class LiftBoxWorker {
 
   // Rolls out `set` with optimized weights x (size dimension(), any values: bounds are the
   // optimizer's business) and evaluates the log: cost, margins, feasibility, reason.
-  Evaluation Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x);
-  Evaluation Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x);
+  Evaluation Evaluate(const std::string& set, const Eigen::Ref<const Vec>& x,
+                      EarlyStop early_stop = EarlyStop::kOff);
+  Evaluation Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x,
+                      EarlyStop early_stop = EarlyStop::kOff);
   // The log of the last Evaluate.
   const LiftBoxLog& log() const { return log_; }
 

@@ -121,4 +121,13 @@ Vec ComputeMargins(const LiftBoxLog& log, const MarginOptions& options) {
   return g;
 }
 
+bool StandingViolatedAt(const LiftBoxLog& log, int k, const MarginOptions& o) {
+  if (!o.directional) return log.com_outside[k] > 0.0;
+  for (int side = 0; side < 4; ++side)
+    if (log.overshoot(k, side) > 0.0) return true;
+  return o.min_waist_height - log.p_waist(k, 2) > 0.0 ||
+         log.air_time[k] - o.max_foot_air_time > 0.0 ||
+         (o.max_waist_tilt > 0.0 && log.waist_tilt[k] - o.max_waist_tilt > 0.0);
+}
+
 }  // namespace wbmo::task

@@ -28,6 +28,11 @@
 //             instability, -1 otherwise.
 // An empty log (fall during the settle period) gives fall_penalty on every standing margin and
 // 1 on grasp, return and qp.
+// A roll-out stopped because its verdict was decided (sim::Outcome::kStopped, an evaluation
+// that needs only the verdict: StandingViolatedAt) gets the margins of the ticks it simulated,
+// like a fall but without the fall penalty: the standing margin that stopped it is > 0 as it
+// would be in the whole roll-out (a maximum over ticks only grows), grasp and return are those
+// of the shorter log (usually > 0: not yet reached), qp is -1.
 #pragma once
 
 #include <string>
@@ -59,5 +64,12 @@ std::vector<std::string> MarginNames(const MarginOptions& options);
 
 // The margins (MarginNames(options) order) of a roll-out log (header comment).
 Vec ComputeMargins(const LiftBoxLog& log, const MarginOptions& options);
+
+// True when tick k (recorded) makes a standing margin > 0: then the roll-out is infeasible
+// whatever follows, since every standing margin is a maximum over ticks (header comment).
+// With the fall criteria of the config only the support margins (front, back, left, right;
+// combined: stand) can be > 0 before a fall ends the roll-out: a CoM beyond the support by
+// less than max_com_outside.
+bool StandingViolatedAt(const LiftBoxLog& log, int k, const MarginOptions& options);
 
 }  // namespace wbmo::task

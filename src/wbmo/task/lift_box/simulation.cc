@@ -8,6 +8,7 @@
 #include "wbmo/common/error.h"
 #include "wbmo/control/tasks/com_task.h"
 #include "wbmo/retarget/body_points.h"
+#include "wbmo/task/lift_box/margins.h"
 
 namespace wbmo::task {
 namespace {
@@ -165,10 +166,18 @@ void LiftBoxObserver::Reset(mjData* d) {
   payload_.Reset(d);
   meter_->set_load(0.0);
   last_contact_[0] = last_contact_[1] = 0.0;
+  violated_at_ = -1.0;
 }
 
 bool LiftBoxObserver::Observe(int k, double t, robot::RobotData* measured,
                               control::Controller* controller, sim::Stop* stop) {
+  if (violated_at_ >= 0.0) {
+    stop->outcome = sim::Outcome::kStopped;
+    stop->reason = fmt::format(
+        "stopped at t = {:.3f} s: infeasible for good (a standing margin > 0 at t = {:.3f} s)", t,
+        violated_at_);
+    return false;
+  }
   const mjData* d = measured->mj();
   const SceneOptions& o = options_;
   const Vec3 p_l = meter_->LeftHand(*measured);
@@ -250,6 +259,7 @@ bool LiftBoxObserver::Observe(int k, double t, robot::RobotData* measured,
   log_->waist_tilt[k] = tilt;
   log_->contact[k] = sup.feet;
   log_->payload[k] = payload_.attached() ? 1 : 0;
+  if (verdict_only_ && StandingViolatedAt(*log_, k, *verdict_only_)) violated_at_ = t;
   return true;
 }
 

@@ -21,6 +21,12 @@
 //   on the box's weight acts on the hands before every physics step and, with
 //   payload_in_com, the box is part of the CoM the controller's CoM tasks track, the CoM
 //   channels measure and the support checks judge.
+//
+// Verdict only (Prepare with MarginOptions): for an evaluation that needs f only when the
+// roll-out is feasible (the (1+1)-CMA-ES), the observer also ends the roll-out one tick after
+// a recorded tick made a standing margin > 0 (StandingViolatedAt, margins.h), as
+// sim::Outcome::kStopped: the verdict "infeasible" is then certain. Feasible roll-outs are
+// never stopped, so their F and margins are those of the whole roll-out.
 #pragma once
 
 #include <memory>
@@ -39,6 +45,8 @@
 #include "wbmo/task/lift_box/payload.h"
 
 namespace wbmo::task {
+
+struct MarginOptions;  // margins.h
 
 // When the robot is no longer standing (any criterion ends the roll-out as kFell). A fall is
 // what falling is physically: the base sinking to the floor, a body other than the soles on
@@ -136,7 +144,12 @@ class LiftBoxObserver final : public sim::Observer {
  public:
   LiftBoxObserver(const robot::RobotModel& model, const control::Controller& controller,
                   const SceneOptions& options, BodyPointMeter* meter);
-  void Prepare(LiftBoxLog* log) { log_ = log; }
+  // The next roll-out records into *log; with `verdict_only` (the task's margin options) it
+  // also stops once infeasible for good (header comment).
+  void Prepare(LiftBoxLog* log, const MarginOptions* verdict_only = nullptr) {
+    log_ = log;
+    verdict_only_ = verdict_only;
+  }
   void Reset(mjData* d) override;
   bool Observe(int k, double t, robot::RobotData* measured, control::Controller* controller,
                sim::Stop* stop) override;
@@ -151,6 +164,9 @@ class LiftBoxObserver final : public sim::Observer {
   std::vector<int> com_tasks_;  // controller task indices of the CoM tasks
   double last_contact_[2] = {0.0, 0.0};
   LiftBoxLog* log_ = nullptr;
+  const MarginOptions* verdict_only_ = nullptr;
+  double violated_at_ = -1.0;  // verdict only: t of the first recorded tick with a standing
+                               // margin > 0 (s), -1 before
 };
 
 // The box along its recorded path and the grasp in the caption, for the video of a roll-out
