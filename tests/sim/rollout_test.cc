@@ -100,6 +100,34 @@ TEST(Rollout, StandsTenSecondsWithTheControllerInTheLoop) {
   EXPECT_LT((log.q_target.row(log.steps - 1) - log.q_target.row(0)).cwiseAbs().maxCoeff(), 1e-6);
 }
 
+TEST(Rollout, AProfileCountsEveryPhysicsStepAndTheStageTimers) {
+  const auto c = Controller();
+  Rollout rollout(Model(), c, Options(c, 0.5));
+  HoldStill refs;
+  Watch watch;
+  RolloutLog log;
+  PhysicsProfile profile;
+  rollout.set_profile(&profile);
+  {
+    const ScopedStageTimers timers;
+    rollout.Run(&refs, &watch, &log);
+  }
+  ASSERT_EQ(log.outcome, Outcome::kCompleted) << log.reason;
+  const long settle = std::lround(rollout.options().settle_time / Model().timestep());
+  EXPECT_EQ(profile.steps, settle + log.steps * rollout.substeps());
+  // Standing on both soles: a contact per foot at least; a pyramidal condim-3 contact has 4
+  // constraint rows.
+  EXPECT_GE(profile.ncon_max, 2);
+  EXPECT_GE(profile.nefc_max, 4 * profile.ncon_max);
+  EXPECT_GT(profile.iter_sum, 0);
+  EXPECT_GT(profile.timers[mjTIMER_POSITION].number, 0);
+  EXPECT_GT(profile.timers[mjTIMER_CONSTRAINT].duration, 0.0);
+  // Reset by the next Run; without timers none are filled.
+  rollout.Run(&refs, &watch, &log);
+  EXPECT_EQ(profile.steps, settle + log.steps * rollout.substeps());
+  EXPECT_EQ(profile.timers[mjTIMER_POSITION].number, 0);
+}
+
 TEST(Rollout, AnObserversStopEndsTheRollOutWithItsReason) {
   const auto c = Controller();
   Rollout rollout(Model(), c, Options(c, 2.0));

@@ -107,6 +107,51 @@ TEST(LiftBoxConfig, MissingAndOutOfRangeValuesAreErrorsNamingTheKey) {
               HasSubstr("thresholds.standing.max_waist_tilt_deg: value 0 is outside"));
 }
 
+TEST(LiftBoxConfig, PhysicsBlockOverridesOnlyTheKeysGiven) {
+  const LiftBoxConfig none = LoadEdited([](YAML::Node& r) { r["rollout"].remove("physics"); });
+  EXPECT_TRUE(none.physics.empty());
+  const LiftBoxConfig c = LoadEdited([](YAML::Node& r) {
+    r["rollout"]["physics"] = YAML::Load(
+        "{solver: CG, iterations: 20, tolerance: 1.0e-6, noslip_iterations: 2, cone: elliptic, "
+        "jacobian: sparse, warmstart: false, integrator: implicit, timestep: 0.001}");
+  });
+  EXPECT_EQ(c.physics.solver, mjSOL_CG);
+  EXPECT_EQ(c.physics.iterations, 20);
+  EXPECT_EQ(c.physics.tolerance, 1e-6);
+  EXPECT_EQ(c.physics.noslip_iterations, 2);
+  EXPECT_EQ(c.physics.cone, mjCONE_ELLIPTIC);
+  EXPECT_EQ(c.physics.jacobian, mjJAC_SPARSE);
+  EXPECT_EQ(c.physics.warmstart, false);
+  EXPECT_EQ(c.physics.integrator, mjINT_IMPLICIT);
+  EXPECT_EQ(c.physics.timestep, 0.001);
+  const LiftBoxConfig one =
+      LoadEdited([](YAML::Node& r) { r["rollout"]["physics"] = YAML::Load("{iterations: 7}"); });
+  EXPECT_EQ(one.physics.iterations, 7);
+  EXPECT_FALSE(one.physics.solver.has_value());
+  EXPECT_FALSE(one.physics.tolerance.has_value());
+}
+
+TEST(LiftBoxConfig, BadPhysicsValuesAreErrorsNamingTheKey) {
+  auto physics = [](const char* yaml) {
+    return ErrorOf([yaml](YAML::Node& r) { r["rollout"]["physics"] = YAML::Load(yaml); });
+  };
+  EXPECT_THAT(physics("{solver: Jacobi}"),
+              HasSubstr("rollout.physics.solver: unknown 'Jacobi': expected PGS, CG or Newton"));
+  EXPECT_THAT(physics("{iterations: -3}"),
+              HasSubstr("rollout.physics.iterations: value -3 is outside"));
+  EXPECT_THAT(physics("{iterations: 2.5}"),
+              HasSubstr("rollout.physics.iterations: expected an integer"));
+  EXPECT_THAT(physics("{cone: round}"), HasSubstr("rollout.physics.cone: unknown 'round'"));
+  EXPECT_THAT(physics("{jacobian: full}"), HasSubstr("rollout.physics.jacobian: unknown"));
+  EXPECT_THAT(physics("{integrator: RK4}"), HasSubstr("rollout.physics.integrator: unknown"));
+  EXPECT_THAT(physics("{tolerance: -1}"), HasSubstr("rollout.physics.tolerance: value -1"));
+  EXPECT_THAT(physics("{noslip_iterations: -1}"),
+              HasSubstr("rollout.physics.noslip_iterations: value -1"));
+  EXPECT_THAT(physics("{ls_iterations: 10}"),
+              HasSubstr("rollout.physics.ls_iterations: unknown key"));
+  EXPECT_THAT(physics("{solver: CG}"), HasSubstr(kConfig.string()));
+}
+
 TEST(LiftBoxConfig, BadMappingsAreErrorsNamingTheKey) {
   EXPECT_THAT(ErrorOf([](YAML::Node& r) { r["trajectories"]["com_x"][0] = "CoM.w"; }),
               HasSubstr("trajectories.com_x: 'CoM.w' is not a task axis"));

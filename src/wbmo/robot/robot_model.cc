@@ -449,7 +449,8 @@ RobotModel::RobotModel(RobotModel&&) noexcept = default;
 RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
 RobotModel::~RobotModel() = default;
 
-RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
+RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder,
+                            const std::function<void(mjModel*)>& edit) {
   InstallMujocoHandlers();
   RobotModel r;
   // robot.yaml, the robot's name and its model file.
@@ -468,6 +469,7 @@ RobotModel RobotModel::Load(const fs::path& robot_yaml_or_folder) {
   const std::map<std::string, LimitSpec> limits = ReadLimits(y);
   r.model_.reset(LoadMujocoModel(y, r.model_file_, limits, files, &r.mjcf_));
   mjModel* m = r.model_.get();
+  if (edit) edit(m);
   CheckPhysics(m, files.model);
   const int root_body = FindRootBody(m, files.model);
 

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -57,7 +58,11 @@ class RobotModel {
   // URDF; a URDF gets a freejoint and PD servos, see robot_model.cc). Validates every
   // role, group member, chain point, limit and home joint; unknown keys are errors.
   // Throws wbmo::Error naming the file, line and key.
-  static RobotModel Load(const std::filesystem::path& robot_yaml_or_folder);
+  // `edit`, when given, changes the freshly loaded mjModel before any check or derived
+  // quantity (e.g. the experiment's physics settings, sim::ApplyPhysics); mjcf() stays the
+  // file's text.
+  static RobotModel Load(const std::filesystem::path& robot_yaml_or_folder,
+                         const std::function<void(mjModel*)>& edit = {});
 
   RobotModel(RobotModel&&) noexcept;
   RobotModel& operator=(RobotModel&&) noexcept;

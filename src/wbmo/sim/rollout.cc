@@ -112,6 +112,7 @@ control::Controller& Rollout::controller() { return *impl_->controller; }
 void Rollout::Run(ReferenceSource* references, Observer* observer, RolloutLog* log) {
   impl_->wall_start = std::chrono::steady_clock::now();
   impl_->stop = Stop();
+  if (profile_) profile_->Reset();
   // Log header and storage.
   StartLog(log);
   // Reset to home and settle; an instability while settling ends the roll-out.
@@ -162,6 +163,7 @@ bool Rollout::ResetAndSettle(Observer* observer, RolloutLog* log) {
   std::string why;
   for (int i = 0; i < settle_steps; ++i) {
     mj_step(m, d);
+    if (profile_) profile_->Count(m, d);
     if (DetectInstability(&why)) {
       Finish(Outcome::kSimUnstable, "during settling: " + why, 0, log);
       return false;
@@ -255,6 +257,7 @@ bool Rollout::StepPhysics(int k, double t, Observer* observer, RolloutLog* log) 
     robot::SetServoTargets(model, &I.data, I.target);
     observer->BeforeStep(d);
     mj_step2(m, d);
+    if (profile_) profile_->Count(m, d);
     if (DetectInstability(&why)) {
       Finish(Outcome::kSimUnstable,
              fmt::format("simulation unstable at t = {:.3f} s: {}", t + j * model.timestep(), why),
@@ -304,6 +307,7 @@ void Rollout::Finish(Outcome outcome, std::string reason, int steps, RolloutLog*
   log->sim_seconds = steps * options_.control_period;
   log->wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->wall_start).count();
+  if (profile_) profile_->TakeTimers(impl_->data.mj());
 }
 
 }  // namespace wbmo::sim

@@ -52,6 +52,7 @@
 #include "wbmo/robot/robot_data.h"
 #include "wbmo/robot/robot_model.h"
 #include "wbmo/sim/log.h"
+#include "wbmo/sim/physics.h"
 
 namespace wbmo::sim {
 
@@ -127,6 +128,9 @@ class Rollout {
   const RolloutOptions& options() const { return options_; }
   int planned_steps() const { return planned_steps_; }
   int substeps() const { return substeps_; }  // physics steps per control tick
+  // Counts every physics step of the following Runs (settling included) into *profile
+  // (reset by each Run, MuJoCo's timers taken at its end); nullptr = none (the default).
+  void set_profile(PhysicsProfile* profile) { profile_ = profile; }
 
  private:
   struct Impl;
@@ -147,6 +151,7 @@ class Rollout {
   int planned_steps_ = 0;
   int task_steps_ = 0;
   int substeps_ = 0;
+  PhysicsProfile* profile_ = nullptr;
 };
 
 }  // namespace wbmo::sim

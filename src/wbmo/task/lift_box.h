@@ -7,6 +7,7 @@
 //   cost.h          F, Eq. 13
 //   margins.h       the constraint margins, Eqs. 15-17 and standing
 //   evaluator.h     Evaluate(set, x) -> Evaluation, what the optimizers call
+//   physics_compare.h  other physics settings vs a reference: cost, deviations, verdicts
 #pragma once
 
 #include "wbmo/task/lift_box/config.h"
@@ -16,4 +17,5 @@
 #include "wbmo/task/lift_box/log.h"
 #include "wbmo/task/lift_box/margins.h"
 #include "wbmo/task/lift_box/payload.h"
+#include "wbmo/task/lift_box/physics_compare.h"
 #include "wbmo/task/lift_box/simulation.h"

@@ -27,6 +27,39 @@ void Remember(LiftBoxConfig* c, const YamlMap& map, const std::string& key) {
   c->where[where.element] = where;
 }
 
+// An integer key in [lo, hi].
+int GetIntInRange(const YamlMap& map, const std::string& key, int lo, int hi) {
+  const double v = map.GetInRange(key, lo, hi);
+  if (v != std::floor(v)) map.Fail(key, fmt::format("expected an integer in [{}, {}]", lo, hi));
+  return static_cast<int>(v);
+}
+
+// A name key mapped by `by_name` (sim/physics.h); `names` lists the accepted ones.
+template <typename ByName>
+auto GetNamed(const YamlMap& map, const std::string& key, ByName by_name, const char* names) {
+  const std::string name = map.Get<std::string>(key);
+  const auto value = by_name(name);
+  if (!value) map.Fail(key, fmt::format("unknown '{}': expected {}", name, names));
+  return *value;
+}
+
+// rollout.physics (sim::PhysicsOptions): only the keys given override the model file.
+void ParsePhysics(const YamlMap& p, sim::PhysicsOptions* o) {
+  if (p.Has("solver")) o->solver = GetNamed(p, "solver", sim::SolverByName, sim::SolverNames());
+  if (p.Has("iterations")) o->iterations = GetIntInRange(p, "iterations", 1, 100000);
+  if (p.Has("tolerance")) o->tolerance = p.GetInRange("tolerance", 0.0, 1.0);
+  if (p.Has("noslip_iterations"))
+    o->noslip_iterations = GetIntInRange(p, "noslip_iterations", 0, 100000);
+  if (p.Has("cone")) o->cone = GetNamed(p, "cone", sim::ConeByName, sim::ConeNames());
+  if (p.Has("jacobian"))
+    o->jacobian = GetNamed(p, "jacobian", sim::JacobianByName, sim::JacobianNames());
+  if (p.Has("warmstart")) o->warmstart = p.Get<bool>("warmstart");
+  if (p.Has("integrator"))
+    o->integrator = GetNamed(p, "integrator", sim::IntegratorByName, sim::IntegratorNames());
+  if (p.Has("timestep")) o->timestep = p.GetInRange("timestep", 1e-5, 0.01);
+  p.Finish();
+}
+
 void ParseRollout(const YamlMap& r, LiftBoxConfig* c) {
   c->physics_dt = r.GetInRange("physics_dt", 1e-5, 0.01);
   Remember(c, r, "physics_dt");
@@ -37,6 +70,7 @@ void ParseRollout(const YamlMap& r, LiftBoxConfig* c) {
   o.hold_time = r.GetInRange("hold_time", 0.0, 60.0);
   o.max_joint_speed = r.Get<double>("max_joint_speed", o.max_joint_speed);
   if (!(o.max_joint_speed > 0)) r.Fail("max_joint_speed", "expected a positive number");
+  if (r.Has("physics")) ParsePhysics(r.Map("physics"), &c->physics);
   r.Finish();
 }
 

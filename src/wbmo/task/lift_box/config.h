@@ -17,6 +17,7 @@
 #include "wbmo/control/controller.h"
 #include "wbmo/promp/promp.h"
 #include "wbmo/retarget/retarget.h"
+#include "wbmo/sim/physics.h"
 #include "wbmo/sim/rollout.h"
 #include "wbmo/task/lift_box/simulation.h"
 
@@ -51,6 +52,8 @@ struct LiftBoxConfig {
   control::ControllerConfig controller;  // stack (Eq. 4), tasks, gains, control period
   double physics_dt = 0.001;             // s, must equal the model's timestep
   sim::RolloutOptions rollout;           // periods, duration, hold (the simulator's)
+  // rollout.physics: MuJoCo settings applied over the model file's (none = the file's).
+  sim::PhysicsOptions physics;
   SceneOptions scene;                    // blend, grasp region, payload, fall criteria
   double return_z_min = 0.40;            // Eq. 17, m
   double fall_penalty = 0.1;             // m of the stand margin per whole roll-out lost to a fall

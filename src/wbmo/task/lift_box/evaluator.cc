@@ -107,7 +107,9 @@ std::shared_ptr<const LiftBoxTask> LiftBoxTask::Load(const std::filesystem::path
 }
 
 std::shared_ptr<const LiftBoxTask> LiftBoxTask::Load(LiftBoxConfig config) {
-  auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(config.robot));
+  const sim::PhysicsOptions& physics = config.physics;
+  auto model = std::make_shared<const robot::RobotModel>(robot::RobotModel::Load(
+      config.robot, [&physics](mjModel* m) { sim::ApplyPhysics(physics, m); }));
   const retarget::Manifest manifest = retarget::LoadManifest(config.manifest);
   std::vector<InitialSet> sets =
       BuildInitialSets(config, LoadDemonstrations(config, manifest, *model));

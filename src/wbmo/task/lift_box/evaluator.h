@@ -148,6 +148,8 @@ class LiftBoxWorker {
   Evaluation Evaluate(const InitialSet& set, const Eigen::Ref<const Vec>& x);
   // The log of the last Evaluate.
   const LiftBoxLog& log() const { return log_; }
+  // Counts the physics of the following Evaluates into *profile (sim::Rollout::set_profile).
+  void set_physics_profile(sim::PhysicsProfile* profile) { rollout_->set_profile(profile); }
 
  private:
   std::shared_ptr<const LiftBoxTask> keep_;
