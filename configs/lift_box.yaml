@@ -56,6 +56,10 @@ rollout:
   duration: 4.0           # s, phase z = 0 -> 1
   blend_time: 0.5         # s, references blend from the measured start into the ProMP
   hold_time: 1.0          # s standing at the final references (counted in F)
+  # physics: {solver, iterations, tolerance, noslip_iterations, cone, jacobian, warmstart,
+  #   integrator, timestep}: MuJoCo settings over icub.xml's (sim/physics.h). None given =
+  #   the model file's = configs/reference_physics.yaml. Session 6 compared the candidates
+  #   (NOTES.md, `wbmo physics compare`): none cheaper keeps the answers, so none is set.
 
 thresholds:
   grasp: {x_min: 0.15, z_max: 0.30}  # Eqs. 15-16, both hands

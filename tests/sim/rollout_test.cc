@@ -122,10 +122,10 @@ TEST(Rollout, AProfileCountsEveryPhysicsStepAndTheStageTimers) {
   EXPECT_GT(profile.iter_sum, 0);
   EXPECT_GT(profile.timers[mjTIMER_POSITION].number, 0);
   EXPECT_GT(profile.timers[mjTIMER_CONSTRAINT].duration, 0.0);
-  // Reset by the next Run; without timers none are filled.
+  // Reset by the next Run; without timers MuJoCo counts the calls but measures no time.
   rollout.Run(&refs, &watch, &log);
   EXPECT_EQ(profile.steps, settle + log.steps * rollout.substeps());
-  EXPECT_EQ(profile.timers[mjTIMER_POSITION].number, 0);
+  EXPECT_EQ(profile.timers[mjTIMER_POSITION].duration, 0.0);
 }
 
 TEST(Rollout, AnObserversStopEndsTheRollOutWithItsReason) {

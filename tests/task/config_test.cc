@@ -149,7 +149,7 @@ TEST(LiftBoxConfig, BadPhysicsValuesAreErrorsNamingTheKey) {
               HasSubstr("rollout.physics.noslip_iterations: value -1"));
   EXPECT_THAT(physics("{ls_iterations: 10}"),
               HasSubstr("rollout.physics.ls_iterations: unknown key"));
-  EXPECT_THAT(physics("{solver: CG}"), HasSubstr(kConfig.string()));
+  EXPECT_THAT(physics("{solver: cg}"), HasSubstr(kConfig.string()));
 }
 
 TEST(LiftBoxConfig, BadMappingsAreErrorsNamingTheKey) {

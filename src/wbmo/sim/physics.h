@@ -69,7 +69,8 @@ class ScopedStageTimers {
 // What the physics of one roll-out cost and met.
 struct PhysicsProfile {
   // MuJoCo's timers (mjtTimer order) at the end of the roll-out: cumulative microseconds and
-  // calls (all zero unless a ScopedStageTimers was alive).
+  // calls (MuJoCo counts the calls always, the durations stay zero unless a
+  // ScopedStageTimers was alive).
   std::array<mjTimerStat, mjNTIMER> timers{};
   // Per physics step, after the step: contacts, constraint rows, solver iterations.
   long steps = 0;
