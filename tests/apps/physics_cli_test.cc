@@ -70,7 +70,13 @@ TEST(PhysicsCli, BadInputIsOneClearError) {
                            " --random-set nosuch --random 1");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("unknown initial set 'nosuch'"));
-  EXPECT_EQ(RunWbmo("physics profile --set all --repeats 2").exit_code, 109);  // CLI11: extras
+  const CliRun negative = RunWbmo("physics compare --random -1");
+  EXPECT_EQ(negative.exit_code, 1);
+  EXPECT_THAT(negative.err, HasSubstr("--random: expected an integer in [0, 100000]"));
+  const CliRun bad_set = RunWbmo("physics profile --config " + Src("configs/lift_box.yaml") +
+                                     " --set nosuch");
+  EXPECT_EQ(bad_set.exit_code, 1);
+  EXPECT_THAT(bad_set.err, HasSubstr("unknown initial set 'nosuch'"));
 }
 
 }  // namespace
