@@ -14,6 +14,7 @@
 //     the verdicts, F and its relative difference, the largest waist / CoM / hand deviation
 //     (mm), the wall times; then the wall-time ratio and PASS/FAIL against the criteria
 //     (every verdict identical, F within 0.5 %, trajectories within 2 mm).
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
