@@ -122,9 +122,10 @@ TEST(Rollout, AProfileCountsEveryPhysicsStepAndTheStageTimers) {
   EXPECT_GT(profile.iter_sum, 0);
   EXPECT_GT(profile.timers[mjTIMER_POSITION].number, 0);
   EXPECT_GT(profile.timers[mjTIMER_CONSTRAINT].duration, 0.0);
-  // Reset by the next Run; without timers MuJoCo counts the calls but measures no time.
+  // Reset by the next Run (which reuses the settle: rollout.h); without timers MuJoCo counts
+  // the calls but measures no time.
   rollout.Run(&refs, &watch, &log);
-  EXPECT_EQ(profile.steps, settle + log.steps * rollout.substeps());
+  EXPECT_EQ(profile.steps, log.steps * rollout.substeps());
   EXPECT_EQ(profile.timers[mjTIMER_POSITION].duration, 0.0);
 }
 
@@ -174,6 +175,43 @@ TEST(Rollout, IsBitIdenticalWhenRepeated) {
   EXPECT_TRUE((first.tau.array() == second.tau.array()).all());
   EXPECT_TRUE((first.qpos.array() == second.qpos.array()).all());
   EXPECT_TRUE((first.tau.array() == fresh.tau.array()).all());
+}
+
+// Pushes the pelvis from the reset on, so the settle starts from another state.
+class LeanWhileSettling final : public Observer {
+ public:
+  void Reset(mjData* d) override { d->xfrc_applied[6 * Model().mj()->jnt_bodyid[0]] = 20.0; }
+  bool Observe(int, double, robot::RobotData*, control::Controller*, Stop*) override {
+    return true;
+  }
+  void BeforeStep(mjData*) override {}
+};
+
+TEST(Rollout, ASettleIsReusedOnlyFromTheSameStartAndBitIdentical) {
+  const auto c = Controller();
+  Rollout a(Model(), c, Options(c, 0.5));
+  HoldStill refs;
+  Watch calm;
+  LeanWhileSettling lean;
+  RolloutLog first, again, leaned, fresh_leaned;
+  PhysicsProfile profile;
+  a.set_profile(&profile);
+  a.Run(&refs, &calm, &first);
+  const long settle = std::lround(a.options().settle_time / Model().timestep());
+  EXPECT_EQ(profile.steps, settle + first.steps * a.substeps());
+  a.Run(&refs, &lean, &leaned);  // another start: settles again
+  EXPECT_EQ(profile.steps, settle + leaned.steps * a.substeps());
+  Rollout b(Model(), c, Options(c, 0.5));
+  b.Run(&refs, &lean, &fresh_leaned);
+  EXPECT_TRUE((leaned.qpos.array() == fresh_leaned.qpos.array()).all());
+  EXPECT_FALSE((leaned.qpos.array() == first.qpos.array()).all());
+  a.Run(&refs, &calm, &again);
+  a.Run(&refs, &calm, &again);  // the same start twice: the second reuses the settle
+  EXPECT_EQ(profile.steps, again.steps * a.substeps());
+  ASSERT_EQ(first.steps, again.steps);
+  EXPECT_TRUE((first.qpos.array() == again.qpos.array()).all());
+  EXPECT_TRUE((first.qvel.array() == again.qvel.array()).all());
+  EXPECT_TRUE((first.tau.array() == again.tau.array()).all());
 }
 
 TEST(Rollout, BadSetupsAreErrors) {

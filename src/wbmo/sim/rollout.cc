@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -32,6 +33,36 @@ const char* WarningName(int w) {
     default:
       return "unknown";
   }
+}
+
+// What mj_step reads of mjData besides the derived quantities it recomputes: the settle's
+// input (key) and, of it, what settling changes (qpos, qvel, act, qacc_warmstart, time).
+void PackInputs(const mjModel* m, const mjData* d, std::vector<mjtNum>* out) {
+  out->clear();
+  auto add = [out](const mjtNum* x, int n) { out->insert(out->end(), x, x + n); };
+  add(d->qpos, m->nq);
+  add(d->qvel, m->nv);
+  add(d->act, m->na);
+  add(d->qacc_warmstart, m->nv);
+  add(&d->time, 1);
+  add(d->ctrl, m->nu);
+  add(d->mocap_pos, 3 * m->nmocap);
+  add(d->mocap_quat, 4 * m->nmocap);
+  add(d->xfrc_applied, 6 * m->nbody);
+  add(d->qfrc_applied, m->nv);
+}
+
+void RestoreSettled(const mjModel* m, const std::vector<mjtNum>& in, mjData* d) {
+  const mjtNum* x = in.data();
+  auto take = [&x](mjtNum* to, int n) {
+    mju_copy(to, x, n);
+    x += n;
+  };
+  take(d->qpos, m->nq);
+  take(d->qvel, m->nv);
+  take(d->act, m->na);
+  take(d->qacc_warmstart, m->nv);
+  take(&d->time, 1);
 }
 
 }  // namespace
@@ -77,6 +108,9 @@ struct Rollout::Impl {
   std::unique_ptr<control::Controller> controller;   // rebuilt for every Run
   std::chrono::steady_clock::time_point wall_start;  // of the current Run
   Stop stop;                                         // the observer's, fresh for every Run
+  // Settle cache: the state settling started from (PackInputs) and the one it ended in. The
+  // settle is deterministic, so when the next reset gives the same start, its end is reused.
+  std::vector<mjtNum> settle_from, settle_to, start;
 };
 
 Rollout::Rollout(const robot::RobotModel& model, const control::ControllerConfig& controller,
@@ -158,6 +192,14 @@ bool Rollout::ResetAndSettle(Observer* observer, RolloutLog* log) {
   mj_forward(m, d);
   for (int i = 0; i < mjNWARNING; ++i) I.warnings[i] = d->warning[i].number;
 
+  // The same start as the last settle that succeeded: its end state (bit-identical to
+  // settling again; the tick's mj_step1 recomputes everything derived).
+  PackInputs(m, d, &I.start);
+  if (!I.settle_to.empty() && I.start == I.settle_from) {
+    RestoreSettled(m, I.settle_to, d);
+    return true;
+  }
+
   // Settle.
   const int settle_steps = static_cast<int>(std::lround(options_.settle_time / I.model.timestep()));
   std::string why;
@@ -165,10 +207,13 @@ bool Rollout::ResetAndSettle(Observer* observer, RolloutLog* log) {
     mj_step(m, d);
     if (profile_) profile_->Count(m, d);
     if (DetectInstability(&why)) {
+      I.settle_to.clear();
       Finish(Outcome::kSimUnstable, "during settling: " + why, 0, log);
       return false;
     }
   }
+  I.settle_from.swap(I.start);
+  PackInputs(m, d, &I.settle_to);
   return true;
 }
 

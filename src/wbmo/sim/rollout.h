@@ -13,6 +13,11 @@
 // control_period) control ticks, whatever the references, so a cost can sum the same number
 // of ticks.
 //
+// The settle is the same for every roll-out that resets to the same state (home, the
+// observer's props): a Rollout keeps the state its last settle ended in and reuses it when
+// the next reset gives the same qpos, qvel, act, warm start, time, ctrl, mocap poses and
+// applied forces (bit-identical to settling again; 300 of 5300 physics steps of a lift).
+//
 // Start: q_c(0) = the measured base pose after settling, joints at the servo targets (home),
 // so the servo targets do not jump at t = 0; the measured joints differ from them only by the
 // servos' sag under gravity (a few mrad).
@@ -128,8 +133,9 @@ class Rollout {
   const RolloutOptions& options() const { return options_; }
   int planned_steps() const { return planned_steps_; }
   int substeps() const { return substeps_; }  // physics steps per control tick
-  // Counts every physics step of the following Runs (settling included) into *profile
-  // (reset by each Run, MuJoCo's timers taken at its end); nullptr = none (the default).
+  // Counts every physics step the following Runs take (settling included; a reused settle
+  // takes none) into *profile (reset by each Run, MuJoCo's timers taken at its end);
+  // nullptr = none (the default).
   void set_profile(PhysicsProfile* profile) { profile_ = profile; }
 
  private:
