@@ -220,6 +220,10 @@ write(C, "duration_nan.yaml", once(cfg, "  duration: 4.0\n", "  duration: .nan\n
 write(C, "duration_inf.yaml", once(cfg, "  duration: 4.0\n", "  duration: .inf\n"))
 write(C, "duration_negative.yaml", once(cfg, "  duration: 4.0\n", "  duration: -4.0\n"))
 write(C, "mass_negative.yaml", once(cfg, "  mass: 1.0\n", "  mass: -1.0\n"))
+write(C, "physics_unknown_solver.yaml",
+      once(cfg, "  hold_time: 1.0\n", "  hold_time: 1.0\n  physics: {solver: Jacobi}\n"))
+write(C, "physics_negative_iterations.yaml",
+      once(cfg, "  hold_time: 1.0\n", "  hold_time: 1.0\n  physics: {iterations: -5}\n"))
 write(C, "tab_indent.yaml", once(cfg, "  duration: 4.0\n", "\tduration: 4.0\n"))
 write(C, "unclosed_flow.yaml", once(cfg, "{hips: 5,", "{hips: 5, ["))
 write(C, "truncated.yaml", cfg[:cfg.index("controller:") + 30])
