@@ -157,6 +157,8 @@ class LiftBoxWorker {
                       EarlyStop early_stop = EarlyStop::kOff);
   // The log of the last Evaluate.
   const LiftBoxLog& log() const { return log_; }
+  // Counts the physics of the following Evaluates into *profile (sim::Rollout::set_profile).
+  void set_physics_profile(sim::PhysicsProfile* profile) { rollout_->set_profile(profile); }
 
  private:
   std::shared_ptr<const LiftBoxTask> keep_;
