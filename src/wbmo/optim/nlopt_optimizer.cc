@@ -146,13 +146,13 @@ NloptOptimizer::NloptOptimizer(const std::string& name) {
   if (static_cast<int>(a) >= 0 && a < NLOPT_NUM_ALGORITHMS) {
     const std::string n = nlopt_algorithm_to_string(a);
     const bool gradient = n.size() > 1 && n[1] == 'D';
-    Fail({"", 0, "--algorithm"}, "NLopt algorithm {} ({}) {}; use one of: ccmaes, {}", n,
+    Fail({"", 0, "--algorithm"}, "NLopt algorithm {} ({}) {}; use one of: ccmaes, bo, {}", n,
          nlopt_algorithm_name(a),
          gradient ? "needs gradients, which a black-box roll-out does not provide"
                   : "does not handle nonlinear inequality constraints on its own",
          SupportedList());
   }
-  Fail({"", 0, "--algorithm"}, "unknown algorithm '{}'; use one of: ccmaes, {}", name,
+  Fail({"", 0, "--algorithm"}, "unknown algorithm '{}'; use one of: ccmaes, bo, {}", name,
        SupportedList());
 }
 

@@ -10,19 +10,21 @@
 
 #include "wbmo/common/error.h"
 #include "wbmo/common/json.h"
+#include "wbmo/optim/bayesian_optimizer.h"
 #include "wbmo/optim/nlopt_optimizer.h"
 #include "wbmo/optim/one_plus_one_cmaes.h"
 
 namespace wbmo::optim {
 
 std::vector<std::string> AlgorithmNames() {
-  std::vector<std::string> out{"ccmaes"};
+  std::vector<std::string> out{"ccmaes", "bo"};
   for (const auto& n : NloptOptimizer::SupportedNames()) out.push_back(n);
   return out;
 }
 
 std::unique_ptr<Optimizer> MakeOptimizer(const std::string& name) {
   if (name == "ccmaes") return std::make_unique<OnePlusOneCmaesOptimizer>();
+  if (name == "bo") return std::make_unique<BayesianOptimizer>();
   return std::make_unique<NloptOptimizer>(name);
 }
 

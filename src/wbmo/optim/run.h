@@ -19,11 +19,11 @@
 
 namespace wbmo::optim {
 
-// "ccmaes", "cobyla", "ags", "isres", "orig_direct", "orig_direct_l".
+// "ccmaes", "bo", "cobyla", "ags", "isres", "orig_direct", "orig_direct_l".
 std::vector<std::string> AlgorithmNames();
 
-// "ccmaes" (ours) or an NLopt algorithm (NloptOptimizer names, NLopt names accepted). Throws
-// wbmo::Error listing the accepted names otherwise.
+// "ccmaes" or "bo" (ours) or an NLopt algorithm (NloptOptimizer names, NLopt names accepted).
+// Throws wbmo::Error listing the accepted names otherwise.
 std::unique_ptr<Optimizer> MakeOptimizer(const std::string& name);
 
 struct RunSpec {
