@@ -274,12 +274,13 @@ Args:
     runs without the GIL), a wbmo.TestProblem, or any Python object with lower, upper,
     constraint_names (or num_constraints) and evaluate(x) -> (f, g) (or a dict with F and
     margins); optional x0, variable_names, name.
-  algorithm: 'cobyla', 'ags' (NLopt), 'ccmaes' (our constrained (1+1)-CMA-ES), 'isres', ...
+  algorithm: 'cobyla', 'ags' (NLopt), 'ccmaes' (our constrained (1+1)-CMA-ES), 'bo' (our
+    constrained Bayesian optimization), 'isres', ...
   budget: K, the most evaluations (the start point is the first).
   seed: all randomness (CMA-ES draws, nlopt_srand).
   x0: start point; default the problem's (LiftBox.start, TestProblem.x0, problem.x0).
-  initial_step: relative to the bound ranges (CMA-ES sigma_0, default 0.1; NLopt's initial
-    step, default NLopt's own). sigma_tolerance, feasibility_tolerance, xtol_rel, ftol_rel,
+  initial_step: relative to the bound ranges (CMA-ES sigma_0, default 0.1; BO initial
+    trust-region half-width, default 0.2; NLopt's initial step, default NLopt's own). sigma_tolerance, feasibility_tolerance, xtol_rel, ftol_rel,
     stop_value: the options of `wbmo optimize`.
 
 Returns: a dict: the keys of `wbmo optimize --out`'s result.json (F_initial, F_star, I of

@@ -1,5 +1,5 @@
 // wbmo optimize: one constrained optimizer on one problem (or N seeds of it).
-//   wbmo optimize --problem g06 --algorithm ccmaes|cobyla|ags|isres|<NLopt name>
+//   wbmo optimize --problem g06 --algorithm ccmaes|bo|cobyla|ags|isres|<NLopt name>
 //                 --budget K --seed S [--runs N] [--jobs J] [--start feasible|infeasible]
 //                 [--out dir] [--initial-step s] [--sigma-tol t] [--feasibility-tol t]
 //                 [--xtol-rel t] [--ftol-rel t] [--rel-tol 1e-4] [--no-progress] [--json]
@@ -409,7 +409,9 @@ void AddOptimizeCommand(CLI::App& root) {
   std::string algos;
   for (const auto& n : optim::AlgorithmNames()) algos += (algos.empty() ? "" : ", ") + n;
   CLI::App* cmd = root.add_subcommand(
-      "optimize", "Minimize a constrained problem with the (1+1)-CMA-ES or an NLopt algorithm");
+      "optimize",
+      "Minimize a constrained problem with the (1+1)-CMA-ES, Bayesian optimization (bo) or an "
+      "NLopt algorithm");
   cmd->add_option("--problem", o->problem, "known test problem: " + known);
   cmd->add_option("--config", o->config, "lift-box experiment (configs/lift_box.yaml)")
       ->check(CLI::ExistingFile);
@@ -428,7 +430,7 @@ void AddOptimizeCommand(CLI::App& root) {
                   "(rerun to resume)");
   cmd->add_option("--initial-step", o->initial_step,
                   "initial step relative to each bound range (CMA-ES sigma_0, default 0.1; "
-                  "NLopt default otherwise)")
+                  "bo: initial trust-region half-width, default 0.2; NLopt default otherwise)")
       ->check(NumberIn(0.0, 1.0, true));
   cmd->add_option("--sigma-tol", o->sigma_tol, "CMA-ES: stop when sigma < this (1e-10)")
       ->check(NumberIn(0.0, 1.0, true));
