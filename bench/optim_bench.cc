@@ -113,22 +113,19 @@ void BM_Bo_Acquisition(benchmark::State& state) {
 }
 BENCHMARK(BM_Bo_Acquisition)->Unit(benchmark::kMillisecond);
 
-// One model iteration as the optimizer runs it, averaged over a cycle of ten: the warm fit
-// (a restart every tenth iteration) and the acquisition maximization. items = iterations.
+// One model iteration at n = 100 as the optimizer runs it between restarts: the warm fit and
+// the acquisition maximization (restarts come when n doubles: BM_Bo_Fit/restart:1 once).
 void BM_Bo_Iteration(benchmark::State& state) {
   BoState s;
   const Vec lo = Vec::Constant(10, 0.3), hi = Vec::Constant(10, 0.7);
   const Vec center = s.data.U.col(0);
   for (auto _ : state) {
-    for (int k = 0; k < 10; ++k) {
-      state.PauseTiming();
-      ConstrainedSurrogate model = s.fitted;
-      state.ResumeTiming();
-      model.Fit(s.data.U, s.data.f, s.data.G, s.Best(), k == 0, &s.rng);
-      benchmark::DoNotOptimize(MaximizeAcquisition(model, lo, hi, center, &s.rng));
-    }
+    state.PauseTiming();
+    ConstrainedSurrogate model = s.fitted;
+    state.ResumeTiming();
+    model.Fit(s.data.U, s.data.f, s.data.G, s.Best(), false, &s.rng);
+    benchmark::DoNotOptimize(MaximizeAcquisition(model, lo, hi, center, &s.rng));
   }
-  state.SetItemsProcessed(state.iterations() * 10);
 }
 BENCHMARK(BM_Bo_Iteration)->Unit(benchmark::kMillisecond);
 

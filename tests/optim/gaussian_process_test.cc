@@ -99,6 +99,24 @@ TEST(GaussianProcess, InterpolatesWithoutNoise) {
   EXPECT_NEAR(far.variance, gp.output_std() * gp.output_std(), 1e-9);
 }
 
+// The vectorized covariance agrees with Kernel(): the one-point posterior variance at u is
+// sf2 - k(u, u1)^2 / (sf2 + sn2) with k from Kernel().
+TEST(GaussianProcess, CovarianceMatchesReferenceKernel) {
+  const int d = 3;
+  Rng rng(4);
+  Vec theta = Theta(d, 0.3, 1.7, 1e-3);
+  for (int i = 0; i < d; ++i) theta[i] += 0.5 * rng.Normal();
+  GaussianProcess gp(d);
+  gp.SetHyperparameters(theta);
+  const Vec u1 = Vec::NullaryExpr(d, [&] { return rng.Uniform(); });
+  gp.SetData(u1, Vec::Constant(1, 2.0));
+  for (int trial = 0; trial < 5; ++trial) {
+    const Vec u = Vec::NullaryExpr(d, [&] { return rng.Uniform(); });
+    const double k = GaussianProcess::Kernel(u, u1, theta);
+    EXPECT_NEAR(gp.Predict(u, false).variance, 1.7 - k * k / (1.7 + 1e-3), 1e-12);
+  }
+}
+
 TEST(GaussianProcess, BatchPredictionMatchesSinglePoints) {
   const int d = 4;
   const Data data = RandomData(d, 20, 5);
@@ -201,7 +219,7 @@ TEST(GaussianProcess, FitFindsIrrelevantDimension) {
   GaussianProcess gp(d);
   gp.SetData(U, y);
   const double before = gp.LogMarginalLikelihood(gp.hyperparameters(), nullptr);
-  gp.FitHyperparameters({GaussianProcess::DefaultHyperparameters(d)}, 100);
+  gp.FitHyperparameters(100, {GaussianProcess::DefaultHyperparameters(d)}, 100);
   const Vec t = gp.hyperparameters();
   EXPECT_GT(gp.LogMarginalLikelihood(t, nullptr), before);
   EXPECT_GT(t[1] - t[0], std::log(5.0));

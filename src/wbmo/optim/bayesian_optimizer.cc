@@ -74,7 +74,7 @@ ConstrainedSurrogate::ConstrainedSurrogate(int dimension, int num_constraints) :
 
 int ConstrainedSurrogate::Fit(const Mat& U, const Vec& f, const Mat& G,
                               std::optional<double> incumbent, bool restart, Rng* rng) {
-  constexpr int kWarmEvaluations = 15;
+  constexpr int kWarmEvaluations = 3, kRestartEvaluations = 10;
   const int d = f_.dimension();
   incumbent_ = incumbent;
   int evaluations = 0;
@@ -83,13 +83,11 @@ int ConstrainedSurrogate::Fit(const Mat& U, const Vec& f, const Mat& G,
     std::vector<Vec> starts;
     if (restart) {
       starts.push_back(GaussianProcess::DefaultHyperparameters(d));
-      for (int k = 0; k < 2; ++k) {
-        Vec t = GaussianProcess::DefaultHyperparameters(d);
-        for (int i = 0; i < d; ++i) t[i] = rng->Uniform(std::log(0.05), std::log(2.0));
-        starts.push_back(t);
-      }
+      Vec t = GaussianProcess::DefaultHyperparameters(d);
+      for (int i = 0; i < d; ++i) t[i] = rng->Uniform(std::log(0.05), std::log(2.0));
+      starts.push_back(t);
     }
-    evaluations += gp->FitHyperparameters(starts, kWarmEvaluations);
+    evaluations += gp->FitHyperparameters(kWarmEvaluations, starts, kRestartEvaluations);
   };
   fit(&f_, f);
   for (std::size_t j = 0; j < g_.size(); ++j) fit(&g_[j], G.col(static_cast<Eigen::Index>(j)));
@@ -136,22 +134,29 @@ double ConstrainedSurrogate::LogAcquisition(const Vec& u, Vec* grad) const {
 }
 
 Vec ConstrainedSurrogate::LogAcquisitionBatch(const Mat& Us) const {
+  // In blocks of 50 candidates: the n x block work matrices stay small (below the size where
+  // every allocation maps fresh pages).
+  constexpr Eigen::Index kBlock = 50;
   Vec total = Vec::Zero(Us.cols());
   Vec mean, var;
   auto sds = [](const GaussianProcess& gp, const Vec& v) {
     const double floor = 1e-10 * gp.output_std() * gp.output_std();
     return Vec(v.cwiseMax(floor).cwiseSqrt());
   };
-  if (incumbent_) {
-    f_.PredictBatch(Us, &mean, &var);
-    const Vec sd = sds(f_, var);
-    for (Eigen::Index c = 0; c < Us.cols(); ++c)
-      total[c] += LogExpectedImprovement(mean[c], sd[c], *incumbent_, nullptr, nullptr);
-  }
-  for (const auto& gp : g_) {
-    gp.PredictBatch(Us, &mean, &var);
-    const Vec sd = sds(gp, var);
-    for (Eigen::Index c = 0; c < Us.cols(); ++c) total[c] += LogNormalCdf(-mean[c] / sd[c], nullptr);
+  for (Eigen::Index c0 = 0; c0 < Us.cols(); c0 += kBlock) {
+    const Eigen::Index c = std::min(kBlock, Us.cols() - c0);
+    const Mat block = Us.middleCols(c0, c);
+    if (incumbent_) {
+      f_.PredictBatch(block, &mean, &var);
+      const Vec sd = sds(f_, var);
+      for (Eigen::Index k = 0; k < c; ++k)
+        total[c0 + k] += LogExpectedImprovement(mean[k], sd[k], *incumbent_, nullptr, nullptr);
+    }
+    for (const auto& gp : g_) {
+      gp.PredictBatch(block, &mean, &var);
+      const Vec sd = sds(gp, var);
+      for (Eigen::Index k = 0; k < c; ++k) total[c0 + k] += LogNormalCdf(-mean[k] / sd[k], nullptr);
+    }
   }
   return total;
 }
@@ -160,7 +165,7 @@ Vec ConstrainedSurrogate::LogAcquisitionBatch(const Mat& Us) const {
 
 Vec MaximizeAcquisition(const ConstrainedSurrogate& s, const Vec& lower, const Vec& upper,
                         const Vec& center, Rng* rng) {
-  constexpr int kUniform = 200, kLocal = 200, kRefined = 3, kRefineEvaluations = 30;
+  constexpr int kUniform = 100, kLocal = 100, kRefined = 2, kRefineEvaluations = 20;
   const auto d = lower.size();
   const Vec width = upper - lower;
   Mat C(d, kUniform + kLocal);
@@ -348,8 +353,9 @@ Result BayesianOptimizer::Minimize(Problem& problem, const Vec& x0, const Option
     // Model iterations.
     ConstrainedSurrogate surrogate(d, m);
     const int tau_fail = std::max(4, d);
+    int restart_size = 0;  // points at the last restarted fit
     int successes = 0, failures = 0;
-    for (int iteration = 0;; ++iteration) {
+    while (true) {
       const bool had_feasible = ledger.any_feasible();
       const HistoryEntry& inc = incumbent();
       const double inc_f = inc.f;
@@ -358,9 +364,10 @@ Result BayesianOptimizer::Minimize(Problem& problem, const Vec& x0, const Option
 
       const auto t0 = std::chrono::steady_clock::now();
       const TrainingData data = MakeTrainingData(*h, lower, range, m);
+      const bool restart = h->size() >= 2 * restart_size;
+      if (restart) restart_size = h->size();
       surrogate.Fit(data.U, data.f, data.G,
-                    had_feasible ? std::optional<double>(inc_f) : std::nullopt,
-                    iteration % 10 == 0, &rng);
+                    had_feasible ? std::optional<double>(inc_f) : std::nullopt, restart, &rng);
       const Vec lo = (center.array() - half).max(0.0).matrix();
       const Vec hi = (center.array() + half).min(1.0).matrix();
       const Vec u_next = MaximizeAcquisition(surrogate, lo, hi, center, &rng);

@@ -24,10 +24,14 @@
 // (unsafe evaluations) are replaced before fitting: f by the largest finite f seen, g_j by
 // max(0, largest finite g_j seen) + std(finite g_j) (std = 1 with fewer than two finite values),
 // so an unsafe point reads as bad and infeasible without a value of its own. Hyperparameters by
-// maximum likelihood every iteration: warm start from the previous fit with at most 15
-// likelihood evaluations; on the first fit and every 10th iteration also from the default and two
-// seeded random hyperparameters (the cost target: the model work of one iteration << one 0.1 s
-// roll-out; see BM_Bo_* in bench/optim_bench.cc).
+// maximum likelihood every iteration: warm start from the previous fit with at most 3
+// likelihood evaluations (the data change by one point per iteration); on the first fit and
+// whenever the number of points has doubled since the last such fit, also from the default and
+// one seeded random hyperparameter vector (at most 10 evaluations each; a fit costs ~n^3, so
+// the doubling schedule costs about as much as one restart at the final n). These caps come from
+// the cost target, the model work of one iteration << one 0.1 s roll-out: a likelihood
+// evaluation with gradient costs ~0.4 ms at n = 100, and there are m + 1 = 10 GPs (BM_Bo_* in
+// bench/optim_bench.cc).
 //
 // Acquisition (maximized as a logarithm, which keeps its gradient informative where EI and the
 // probabilities underflow; Ament et al., "LogEI", NeurIPS 2023):
@@ -37,9 +41,9 @@
 // the probability of feasibility alone). Posterior standard deviations are floored at
 // 1e-5 * output std (variances at 1e-10, standardized).
 //
-// Maximization (MaximizeAcquisition): 200 seeded uniform candidates in the trust region and 200
-// Gaussian perturbations (sd = h / 3 per coordinate) of the incumbent, screened by value; the 3
-// best refined by MinimizeInBox (projected L-BFGS, analytic gradient, <= 30 evaluations each)
+// Maximization (MaximizeAcquisition): 100 seeded uniform candidates in the trust region and 100
+// Gaussian perturbations (sd = h / 3 per coordinate) of the incumbent, screened by value; the 2
+// best refined by MinimizeInBox (projected L-BFGS, analytic gradient, <= 20 evaluations each)
 // inside the trust region.
 //
 // Trust region (TuRBO's rules, on the half-width h in u): centred at the incumbent (best

@@ -74,24 +74,31 @@ double GaussianProcess::Kernel(const Vec& u, const Vec& v, const Vec& theta, Vec
   return sf2 * m.value;
 }
 
+namespace {
+
+// Distances r_ab = |S_a - S2_b| between the columns of S (d x n) and S2 (d x c), into R (n x c),
+// through |a|^2 + |b|^2 - 2 a^T b (one matrix product), clamped at 0 against round-off.
+void Distances(const Mat& S, const Mat& S2, Mat* R) {
+  R->noalias() = -2.0 * S.transpose() * S2;
+  R->colwise() += S.colwise().squaredNorm().transpose();
+  R->rowwise() += S2.colwise().squaredNorm();
+  *R = R->array().max(0.0).sqrt().matrix();
+}
+
+}  // namespace
+
 void GaussianProcess::BuildCovariance(const Vec& theta, Mat* K, Mat* M) const {
-  const int n = size();
   const Vec inv_l = (-theta.head(d_)).array().exp();
   const double sf2 = std::exp(theta[d_]);
   const double sn2 = std::exp(theta[d_ + 1]);
-  const Mat S = inv_l.asDiagonal() * U_;  // scaled inputs
-  K->resize(n, n);
-  if (M != nullptr) M->resize(n, n);
-  for (int b = 0; b < n; ++b) {
-    (*K)(b, b) = sf2 + sn2;
-    if (M != nullptr) (*M)(b, b) = sf2 * 5.0 / 3.0;
-    for (int a = b + 1; a < n; ++a) {
-      const double r = (S.col(a) - S.col(b)).norm();
-      const Matern m = MaternOf(r);
-      (*K)(a, b) = (*K)(b, a) = sf2 * m.value;
-      if (M != nullptr) (*M)(a, b) = (*M)(b, a) = sf2 * m.radial;
-    }
-  }
+  Work& w = work_;
+  w.S.noalias() = inv_l.asDiagonal() * U_;  // scaled inputs
+  Distances(w.S, w.S, &w.R);
+  w.E = (-kSqrt5 * w.R.array()).exp();
+  *K = (sf2 * (1.0 + kSqrt5 * w.R.array() + 5.0 / 3.0 * w.R.array().square()) * w.E).matrix();
+  if (M != nullptr) *M = (sf2 * 5.0 / 3.0 * (1.0 + kSqrt5 * w.R.array()) * w.E).matrix();
+  K->diagonal().setConstant(sf2 + sn2);
+  if (M != nullptr) M->diagonal().setConstant(sf2 * 5.0 / 3.0);
 }
 
 bool GaussianProcess::Factorize(Mat* K, double sf2, Eigen::LLT<Mat>* llt) {
@@ -138,9 +145,11 @@ void GaussianProcess::Refactorize() {
 
 double GaussianProcess::LogMarginalLikelihood(const Vec& theta, Vec* grad) const {
   const int n = size();
-  Mat K, M;
+  Work& work = work_;
+  Mat& K = work.K;
+  Mat& M = work.M;
   BuildCovariance(theta, &K, grad != nullptr ? &M : nullptr);
-  Eigen::LLT<Mat> llt;
+  Eigen::LLT<Mat>& llt = work.llt;
   if (!Factorize(&K, std::exp(theta[d_]), &llt)) return -std::numeric_limits<double>::infinity();
   const Vec alpha = llt.solve(y_);
   const double log_det_half = llt.matrixLLT().diagonal().array().log().sum();
@@ -148,29 +157,34 @@ double GaussianProcess::LogMarginalLikelihood(const Vec& theta, Vec* grad) const
       -0.5 * y_.dot(alpha) - log_det_half - 0.5 * n * std::log(2.0 * std::numbers::pi);
   if (grad == nullptr) return lml;
 
-  // W = alpha alpha^T - K^-1; dlml/dtheta_k = tr(W dK/dtheta_k) / 2.
-  Mat W = -llt.solve(Mat::Identity(n, n));
+  // W = alpha alpha^T - K^-1; dlml/dtheta_k = tr(W dK/dtheta_k) / 2 = sum(W .* dK) / 2.
+  Mat& W = work.W;
+  W.setIdentity(n, n);
+  llt.solveInPlace(W);
+  W *= -1.0;
   W.noalias() += alpha * alpha.transpose();
+  const double sf2 = std::exp(theta[d_]);
   const double sn2 = std::exp(theta[d_ + 1]);
+  // Length scales: sum_ab (W .* M)_ab (u_ia - u_ib)^2 / 2 / l_i^2
+  //   = (sum_a u_ia^2 rowsum_a(W .* M) - sum_a u_ia (U (W .* M))_ia) / l_i^2.
+  Mat& WM = work.M;  // M is not needed after this
+  WM.array() *= W.array();
+  const Vec rowsum = WM.rowwise().sum();
+  work.P.noalias() = U_ * WM;
+  const Mat& P = work.P;
   const Vec inv_l2 = (-2.0 * theta.head(d_)).array().exp();
-  grad->setZero(d_ + 2);
-  Vec gl = Vec::Zero(d_);
-  for (int b = 0; b < n; ++b)
-    for (int a = b + 1; a < n; ++a) {
-      const double wm = W(a, b) * M(a, b);  // off-diagonal pairs count twice, halved by the 1/2
-      gl += wm * (U_.col(a) - U_.col(b)).array().square().matrix();
-    }
-  grad->head(d_) = gl.cwiseProduct(inv_l2);
-  // dK/dlog sf2 = K - sn2 I (K here may carry jitter on the diagonal; use the kernel's own).
-  double tr_sf = 0.5 * W.diagonal().sum() * std::exp(theta[d_]);
-  for (int b = 0; b < n; ++b)
-    for (int a = b + 1; a < n; ++a) tr_sf += W(a, b) * K(a, b);
-  (*grad)[d_] = tr_sf;
+  grad->resize(d_ + 2);
+  grad->head(d_) =
+      (U_.array().square().matrix() * rowsum - U_.cwiseProduct(P).rowwise().sum())
+          .cwiseProduct(inv_l2);
+  // dK/dlog sf2 = the noise-free kernel (K may carry jitter on its diagonal: use sf2 there).
+  (*grad)[d_] = 0.5 * (W.cwiseProduct(K).sum() - W.diagonal().dot(K.diagonal()) +
+                       sf2 * W.diagonal().sum());
   (*grad)[d_ + 1] = 0.5 * sn2 * W.diagonal().sum();
   return lml;
 }
 
-int GaussianProcess::FitHyperparameters(const std::vector<Vec>& starts,
+int GaussianProcess::FitHyperparameters(int max_warm_evaluations, const std::vector<Vec>& starts,
                                         int max_evaluations_per_start) {
   if (size() < 1) throw Error("GaussianProcess::FitHyperparameters without data");
   const Vec lo = LowerBounds(d_);
@@ -181,12 +195,13 @@ int GaussianProcess::FitHyperparameters(const std::vector<Vec>& starts,
     return -v;
   };
   BoxMinimizerOptions o;
-  o.max_evaluations = max_evaluations_per_start;
   o.first_step = 0.5;
   o.value_tolerance = 1e-8;
   o.gradient_tolerance = 1e-5;
+  o.max_evaluations = max_warm_evaluations;
   BoxMinimum best = MinimizeInBox(negative, theta_, lo, hi, o);
   int evaluations = best.evaluations;
+  o.max_evaluations = max_evaluations_per_start;
   for (const Vec& s : starts) {
     BoxMinimum m = MinimizeInBox(negative, s, lo, hi, o);
     evaluations += m.evaluations;
@@ -197,42 +212,35 @@ int GaussianProcess::FitHyperparameters(const std::vector<Vec>& starts,
 }
 
 GaussianProcess::Prediction GaussianProcess::Predict(const Vec& u, bool with_gradient) const {
-  const int n = size();
   const Vec inv_l2 = (-2.0 * theta_.head(d_)).array().exp();
   const double sf2 = std::exp(theta_[d_]);
-  Vec ks(n);
-  Mat dks;  // d x n: d k(u, u_a) / du
-  if (with_gradient) dks.resize(d_, n);
-  for (int a = 0; a < n; ++a) {
-    const Vec diff = u - U_.col(a);
-    const double r = std::sqrt(diff.array().square().matrix().dot(inv_l2));
-    const Matern m = MaternOf(r);
-    ks[a] = sf2 * m.value;
-    if (with_gradient) dks.col(a) = -sf2 * m.radial * diff.cwiseProduct(inv_l2);
-  }
+  const Mat D = (-U_).colwise() + u;  // d x n: u - u_a
+  const Vec r = (inv_l2.transpose() * D.array().square().matrix()).transpose().cwiseSqrt();
+  const Eigen::ArrayXd E = (-kSqrt5 * r.array()).exp();
+  const Vec ks = (sf2 * (1.0 + kSqrt5 * r.array() + 5.0 / 3.0 * r.array().square()) * E).matrix();
   const Vec w = llt_.matrixL().solve(ks);
   Prediction p;
   const double var_s = std::max(0.0, sf2 - w.squaredNorm());
   p.mean = y_mean_ + y_std_ * ks.dot(alpha_);
   p.variance = y_std_ * y_std_ * var_s;
   if (with_gradient) {
+    // d k(u, u_a) / du = -sf2 (5/3) (1 + sqrt5 r) exp(-sqrt5 r) (u - u_a) ./ l^2.
+    const Vec radial = (-sf2 * 5.0 / 3.0 * (1.0 + kSqrt5 * r.array()) * E).matrix();
     const Vec v = llt_.matrixU().solve(w);  // K^-1 k_*
-    p.d_mean = y_std_ * (dks * alpha_);
-    p.d_variance = -2.0 * y_std_ * y_std_ * (dks * v);
+    p.d_mean = y_std_ * inv_l2.cwiseProduct(D * radial.cwiseProduct(alpha_));
+    p.d_variance = -2.0 * y_std_ * y_std_ * inv_l2.cwiseProduct(D * radial.cwiseProduct(v));
   }
   return p;
 }
 
 void GaussianProcess::PredictBatch(const Mat& Us, Vec* mean, Vec* variance) const {
-  const int n = size();
-  const auto c = Us.cols();
   const Vec inv_l = (-theta_.head(d_)).array().exp();
   const double sf2 = std::exp(theta_[d_]);
-  const Mat S = inv_l.asDiagonal() * U_;
-  const Mat Ss = inv_l.asDiagonal() * Us;
-  Mat Ks(n, c);
-  for (Eigen::Index j = 0; j < c; ++j)
-    for (int a = 0; a < n; ++a) Ks(a, j) = sf2 * MaternOf((S.col(a) - Ss.col(j)).norm()).value;
+  Mat R;  // n x c
+  Distances(inv_l.asDiagonal() * U_, inv_l.asDiagonal() * Us, &R);
+  Mat Ks = (sf2 * (1.0 + kSqrt5 * R.array() + 5.0 / 3.0 * R.array().square()) *
+            (-kSqrt5 * R.array()).exp())
+               .matrix();
   *mean = ((Ks.transpose() * alpha_).array() * y_std_ + y_mean_).matrix();
   llt_.matrixL().solveInPlace(Ks);
   *variance =

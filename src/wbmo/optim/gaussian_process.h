@@ -52,7 +52,8 @@ class GaussianProcess {
   static Vec DefaultHyperparameters(int dimension);
 
   // The Matern 5/2 ARD kernel k(u, v) at theta (without noise), and optionally its gradient
-  // w.r.t. theta (size d + 2; the noise component is 0).
+  // w.r.t. theta (size d + 2; the noise component is 0): the reference form; the class builds
+  // its matrices in vectorized form (tested against this one).
   static double Kernel(const Vec& u, const Vec& v, const Vec& theta, Vec* grad_theta = nullptr);
 
   // Training data: U (d x n, one point per column), raw outputs y (n, finite). Refactorizes with
@@ -66,10 +67,12 @@ class GaussianProcess {
   // w.r.t. theta (grad may be null). -inf when the factorization fails.
   double LogMarginalLikelihood(const Vec& theta, Vec* grad) const;
 
-  // Maximum likelihood: MinimizeInBox on -log p from the current theta (warm start) and from
-  // each of `starts`, at most max_evaluations_per_start likelihood evaluations each; keeps the
-  // best and refactorizes. Returns the number of likelihood evaluations.
-  int FitHyperparameters(const std::vector<Vec>& starts, int max_evaluations_per_start);
+  // Maximum likelihood: MinimizeInBox on -log p from the current theta (warm start, at most
+  // max_warm_evaluations likelihood evaluations) and from each of `starts` (at most
+  // max_evaluations_per_start each); keeps the best and refactorizes. Returns the number of
+  // likelihood evaluations.
+  int FitHyperparameters(int max_warm_evaluations, const std::vector<Vec>& starts,
+                         int max_evaluations_per_start);
 
   struct Prediction {
     double mean = 0.0;
@@ -103,6 +106,14 @@ class GaussianProcess {
   double y_std_ = 1.0;
   Eigen::LLT<Mat> llt_;
   Vec alpha_;
+  // Work memory of the likelihood evaluations (reused: n x n allocations per evaluation cost
+  // more than the arithmetic). A GaussianProcess is used from one thread at a time.
+  struct Work {
+    Mat S, R, K, M, W, P;
+    Eigen::ArrayXXd E;
+    Eigen::LLT<Mat> llt;
+  };
+  mutable Work work_;
 };
 
 }  // namespace wbmo::optim
