@@ -222,8 +222,8 @@ TEST(BayesianOptimizer, RegisteredByName) {
   EXPECT_NE(std::find(names.begin(), names.end(), "bo"), names.end());
 }
 
-// Known problems. sphere (n = 10, f* = 1 on the constraint x_1 >= 1; start far away at
-// distance ~ 10.6 from it in a box of range 20).
+// Known problems. sphere (n = 10, f* = 1 on the constraint x_1 >= 1; the start (5, ..., 5),
+// f = 250, is 15.5 away from x* in a box of range 20): within 5% of f* in K = 100.
 TEST(BayesianOptimizer, SphereNearOptimumWithinSmallBudget) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const Result r = RunBo("sphere", 100, seed);
@@ -253,14 +253,15 @@ TEST(BayesianOptimizer, G06FindsFeasiblePointFromInfeasibleStart) {
   }
 }
 
-// g07, g09, g10 at K = 200 (measured, see the report): thresholds are the values the method
-// reaches on every one of three seeds, with a margin, and fail if it regresses.
+// g07, g09, g10 at K = 200. Measured relative gaps (F* - f*) / |f*| on seeds 1-3: g07 0.67%,
+// 1.23%, 0.86%; g09 0.09%, 0.29%, 0.03%; g10 0.32%, 0.04%, 0.10%. Thresholds about 2.5x the
+// worst seed: a regression of the model or the search fails them.
 TEST(BayesianOptimizer, HarderKnownProblemsAtTwoHundredEvaluations) {
   struct Case {
     const char* name;
     double max_relative_gap;
   };
-  for (const Case c : {Case{"g07", 0.5}, Case{"g09", 0.5}, Case{"g10", 0.8}}) {
+  for (const Case c : {Case{"g07", 0.03}, Case{"g09", 0.0075}, Case{"g10", 0.008}}) {
     auto p = MakeTestProblem(c.name);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const Result r = RunBo(c.name, 200, seed);
