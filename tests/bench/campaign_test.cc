@@ -99,6 +99,10 @@ TEST(Campaign, SpecErrorsNameTheKey) {
   EXPECT_EQ(ok.algorithms[0].Seeds().size(), 30u);
   EXPECT_EQ(ok.algorithms[0].Seeds().back(), 30u);
   EXPECT_DOUBLE_EQ(*ok.algorithms[0].initial_step, 0.1);
+  // Our Bayesian optimizer is accepted by name like the others.
+  const CampaignSpec bo = parse("algorithms:\n  - {name: bo, label: BO, budget: 100, runs: 3}\n");
+  EXPECT_EQ(bo.algorithms[0].name, "bo");
+  EXPECT_EQ(bo.algorithms[0].budget, 100);
 }
 
 TEST(Campaign, HashCoversProblemAndAlgorithmsOnly) {
