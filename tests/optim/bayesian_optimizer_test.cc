@@ -45,8 +45,10 @@ TEST(Acquisition, LogDerivativesMatchFiniteDifferences) {
     const auto v = [&](double m, double s) {
       return LogExpectedImprovement(m, s, best, nullptr, nullptr);
     };
-    EXPECT_NEAR(dm, (v(mean + h, sd) - v(mean - h, sd)) / (2 * h), 1e-5 * std::max(1.0, std::abs(dm)));
-    EXPECT_NEAR(ds, (v(mean, sd + h) - v(mean, sd - h)) / (2 * h), 1e-5 * std::max(1.0, std::abs(ds)));
+    EXPECT_NEAR(dm, (v(mean + h, sd) - v(mean - h, sd)) / (2 * h),
+                1e-5 * std::max(1.0, std::abs(dm)));
+    EXPECT_NEAR(ds, (v(mean, sd + h) - v(mean, sd - h)) / (2 * h),
+                1e-5 * std::max(1.0, std::abs(ds)));
   }
   for (double z : {-30.0, -2.0, 1.0}) {
     double dz = 0.0;
@@ -87,9 +89,9 @@ TEST(Acquisition, OneDimensionalMaximizerNearConstrainedOptimum) {
     const Vec p = Vec::Constant(1, x);
     s.LogAcquisition(p, &grad);
     const double h = 1e-6;
-    const double fd = (s.LogAcquisition(p.array() + h, nullptr) -
-                       s.LogAcquisition(p.array() - h, nullptr)) /
-                      (2 * h);
+    const double fd =
+        (s.LogAcquisition(p.array() + h, nullptr) - s.LogAcquisition(p.array() - h, nullptr)) /
+        (2 * h);
     // Steep where the constraint model is certain (|grad| ~ 1e6 at 0.45): relative 1e-3.
     EXPECT_NEAR(grad[0], fd, 1e-3 * std::max(1.0, std::abs(fd))) << x;
   }
@@ -111,7 +113,7 @@ TEST(LatinHypercube, OnePointPerStratumInsideTheBox) {
 }
 
 Result RunBo(const std::string& problem, int budget, std::uint64_t seed, History* h = nullptr,
-           bool infeasible_start = false) {
+             bool infeasible_start = false) {
   auto p = MakeTestProblem(problem);
   BayesianOptimizer bo;
   Options o;
@@ -188,8 +190,9 @@ TEST(BayesianOptimizer, SurvivesNonFiniteEvaluations) {
   TestProblem p(
       "holes", Vec::Zero(2), Vec::Ones(2), {"c"},
       [](const Vec& x) {
-        if (x[0] > 0.8) return Evaluation{std::numeric_limits<double>::quiet_NaN(),
-                                          Vec::Constant(1, std::numeric_limits<double>::infinity())};
+        if (x[0] > 0.8)
+          return Evaluation{std::numeric_limits<double>::quiet_NaN(),
+                            Vec::Constant(1, std::numeric_limits<double>::infinity())};
         return Evaluation{(x - Vec::Constant(2, 0.7)).squaredNorm(), Vec::Constant(1, x[1] - 0.6)};
       },
       0.01, Vec::Constant(2, 0.6) + Vec::Unit(2, 0) * 0.1, Vec::Constant(2, 0.3), Vec());

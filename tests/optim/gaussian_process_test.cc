@@ -173,8 +173,7 @@ TEST(GaussianProcess, LogLikelihoodGradientMatchesFiniteDifferences) {
       tp[k] += h;
       tm[k] -= h;
       const double fd =
-          (gp.LogMarginalLikelihood(tp, nullptr) - gp.LogMarginalLikelihood(tm, nullptr)) /
-          (2 * h);
+          (gp.LogMarginalLikelihood(tp, nullptr) - gp.LogMarginalLikelihood(tm, nullptr)) / (2 * h);
       EXPECT_NEAR(grad[k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "component " << k;
     }
   }

@@ -172,18 +172,17 @@ Vec MaximizeAcquisition(const ConstrainedSurrogate& s, const Vec& lower, const V
   for (int c = 0; c < kUniform; ++c)
     for (Eigen::Index i = 0; i < d; ++i) C(i, c) = lower[i] + width[i] * rng->Uniform();
   for (int c = kUniform; c < kUniform + kLocal; ++c)
-    C.col(c) = (center + (width / 6.0).cwiseProduct(rng->NormalVector(d)))
-                   .cwiseMax(lower)
-                   .cwiseMin(upper);
+    C.col(c) =
+        (center + (width / 6.0).cwiseProduct(rng->NormalVector(d))).cwiseMax(lower).cwiseMin(upper);
   const Vec screened = s.LogAcquisitionBatch(C);
   std::vector<int> order(static_cast<std::size_t>(C.cols()));
   std::iota(order.begin(), order.end(), 0);
   auto better = [&](int a, int b) {
     // NaN last; ties by index (deterministic).
-    const double va = std::isnan(screened[a]) ? -std::numeric_limits<double>::infinity()
-                                              : screened[a];
-    const double vb = std::isnan(screened[b]) ? -std::numeric_limits<double>::infinity()
-                                              : screened[b];
+    const double va =
+        std::isnan(screened[a]) ? -std::numeric_limits<double>::infinity() : screened[a];
+    const double vb =
+        std::isnan(screened[b]) ? -std::numeric_limits<double>::infinity() : screened[b];
     return va > vb || (va == vb && a < b);
   };
   std::partial_sort(order.begin(), order.begin() + kRefined, order.end(), better);
@@ -200,8 +199,8 @@ Vec MaximizeAcquisition(const ConstrainedSurrogate& s, const Vec& lower, const V
   Vec best = C.col(order[0]);
   double best_value = -screened[order[0]];
   for (int k = 0; k < kRefined; ++k) {
-    const BoxMinimum m = MinimizeInBox(negative, C.col(order[static_cast<std::size_t>(k)]), lower,
-                                       upper, o);
+    const BoxMinimum m =
+        MinimizeInBox(negative, C.col(order[static_cast<std::size_t>(k)]), lower, upper, o);
     if (m.value < best_value) {
       best_value = m.value;
       best = m.x;
@@ -377,9 +376,8 @@ Result BayesianOptimizer::Minimize(Problem& problem, const Vec& x0, const Option
 
       const HistoryEntry* e = ledger.Evaluate(to_x(u_next));
       const bool success =
-          had_feasible
-              ? e->feasible && e->f < inc_f - 1e-3 * std::abs(inc_f)
-              : e->feasible || TotalViolation({e->f, e->g}) < inc_violation * (1.0 - 1e-3);
+          had_feasible ? e->feasible && e->f < inc_f - 1e-3 * std::abs(inc_f)
+                       : e->feasible || TotalViolation({e->f, e->g}) < inc_violation * (1.0 - 1e-3);
       if (success) {
         failures = 0;
         if (++successes >= 3) {

@@ -13,8 +13,8 @@
 //     initial trust region (x0 +- h0 in u, cut by the box). 2 d is TuRBO's initial design; the
 //     cap leaves at least three quarters of a small budget to the model. The design is local
 //     because the method is a local improvement of a demonstration that is usually feasible:
-//     the test problems g06-g10 and the lift-box task have small feasible sets around their
-//     start points, so a design over the whole box would mostly sample infeasible points.
+//     the test problems g06, g07, g09, g10 and the lift-box task have small feasible sets near
+//     their start points, so a design over the whole box would mostly sample infeasible points.
 //  3. Each further iteration: fit the models on every evaluation so far, maximize the
 //     acquisition inside the trust region, evaluate the maximizer, update the trust region.
 //  Stops on budget or stop_value (Status::kConverged); never throws.
@@ -30,8 +30,9 @@
 // one seeded random hyperparameter vector (at most 10 evaluations each; a fit costs ~n^3, so
 // the doubling schedule costs about as much as one restart at the final n). These caps come from
 // the cost target, the model work of one iteration << one 0.1 s roll-out: a likelihood
-// evaluation with gradient costs ~0.4 ms at n = 100, and there are m + 1 = 10 GPs (BM_Bo_* in
-// bench/optim_bench.cc).
+// evaluation with gradient costs ~0.4 ms at n = 100, and there are m + 1 = 10 GPs. Measured on
+// one core (d = 10, m = 9): ~18 ms for the iteration at n = 100, ~8 ms per iteration on average
+// over a K = 100 run (BM_Bo_* in bench/optim_bench.cc).
 //
 // Acquisition (maximized as a logarithm, which keeps its gradient informative where EI and the
 // probabilities underflow; Ament et al., "LogEI", NeurIPS 2023):
@@ -48,12 +49,12 @@
 //
 // Trust region (TuRBO's rules, on the half-width h in u): centred at the incumbent (best
 // feasible point; the least-violation point while none is feasible), h0 = Options::initial_step
-// (default 0.2, half of TuRBO's initial edge 0.8: the start is a good, feasible point to
-// improve, not a random one), h <= 0.5 (the whole box), h >= 0.01. A success (a new best
-// feasible f lower by more than 1e-3 |f_best|, or the first feasible point, or while none is
-// feasible a total violation lower by 1e-3 of the best) counts towards tau_s = 3 successes ->
-// h = 2 h; a failure towards tau_f = max(4, d) failures -> h = h / 2 (counters reset on change;
-// no restarts: one run is one local search).
+// (default 0.2, an edge of 0.4: half of TuRBO's initial edge 0.8, because the start is a good,
+// feasible point to improve, not a random one), 0.01 <= h <= 0.5 (0.5: the whole box). Success:
+// a new best feasible f lower by more than 1e-3 |f_best|, or the first feasible point, or, while
+// none is feasible, a total violation lower by 1e-3 of the best. tau_s = 3 successes in a row
+// double h, tau_f = max(4, d) failures in a row halve it (counters reset on change; no restarts:
+// one run is one local search).
 //
 // Determinism: every draw comes from one Rng seeded by Options::seed.
 #pragma once
@@ -81,10 +82,10 @@ class ConstrainedSurrogate {
 
   // U: d x n inputs in [0, 1]^d; f: n; G: n x m; all finite. `incumbent`: best feasible f
   // (nullopt: none yet). Sets the data and fits the hyperparameters from the previous fit, and,
-  // with `restart`, also from the default and two random ones. Returns the likelihood
+  // with `restart`, also from the default and one random vector. Returns the likelihood
   // evaluations made.
-  int Fit(const Mat& U, const Vec& f, const Mat& G, std::optional<double> incumbent,
-          bool restart, Rng* rng);
+  int Fit(const Mat& U, const Vec& f, const Mat& G, std::optional<double> incumbent, bool restart,
+          Rng* rng);
 
   // log a(u) and its gradient w.r.t. u (grad may be null).
   double LogAcquisition(const Vec& u, Vec* grad) const;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <vector>
 #include <utility>
+#include <vector>
 
 namespace wbmo::optim {
 

@@ -115,9 +115,10 @@ bool GaussianProcess::Factorize(Mat* K, double sf2, Eigen::LLT<Mat>* llt) {
 
 void GaussianProcess::SetData(const Mat& U, const Vec& y) {
   if (U.rows() != d_ || U.cols() != y.size() || y.size() < 1 || !U.allFinite() || !y.allFinite())
-    throw Error(fmt::format("GaussianProcess::SetData: need a {} x n matrix of finite inputs and "
-                            "n finite outputs, got {} x {} and {}",
-                            d_, U.rows(), U.cols(), y.size()));
+    throw Error(
+        fmt::format("GaussianProcess::SetData: need a {} x n matrix of finite inputs and "
+                    "n finite outputs, got {} x {} and {}",
+                    d_, U.rows(), U.cols(), y.size()));
   U_ = U;
   y_mean_ = y.mean();
   const double var = (y.array() - y_mean_).square().mean();
@@ -138,8 +139,9 @@ void GaussianProcess::Refactorize() {
   Mat K;
   BuildCovariance(theta_, &K, nullptr);
   if (!Factorize(&K, std::exp(theta_[d_]), &llt_))
-    throw Error("GaussianProcess: the covariance matrix is not positive definite even with "
-                "jitter");
+    throw Error(
+        "GaussianProcess: the covariance matrix is not positive definite even with "
+        "jitter");
   alpha_ = llt_.solve(y_);
 }
 
@@ -174,12 +176,11 @@ double GaussianProcess::LogMarginalLikelihood(const Vec& theta, Vec* grad) const
   const Mat& P = work.P;
   const Vec inv_l2 = (-2.0 * theta.head(d_)).array().exp();
   grad->resize(d_ + 2);
-  grad->head(d_) =
-      (U_.array().square().matrix() * rowsum - U_.cwiseProduct(P).rowwise().sum())
-          .cwiseProduct(inv_l2);
+  grad->head(d_) = (U_.array().square().matrix() * rowsum - U_.cwiseProduct(P).rowwise().sum())
+                       .cwiseProduct(inv_l2);
   // dK/dlog sf2 = the noise-free kernel (K may carry jitter on its diagonal: use sf2 there).
-  (*grad)[d_] = 0.5 * (W.cwiseProduct(K).sum() - W.diagonal().dot(K.diagonal()) +
-                       sf2 * W.diagonal().sum());
+  (*grad)[d_] =
+      0.5 * (W.cwiseProduct(K).sum() - W.diagonal().dot(K.diagonal()) + sf2 * W.diagonal().sum());
   (*grad)[d_ + 1] = 0.5 * sn2 * W.diagonal().sum();
   return lml;
 }

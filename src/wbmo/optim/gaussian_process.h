@@ -23,12 +23,12 @@
 // Log marginal likelihood (R&W Eq. 2.30) and its gradient (Eq. 5.9):
 //   log p(y | theta) = -y^T alpha / 2 - sum_a log L_aa - n log(2 pi) / 2,
 //   d/dtheta_k = tr((alpha alpha^T - K^-1) dK/dtheta_k) / 2,
-// dK/dlog l_i = sf2 (5/3) (1 + sqrt5 r) exp(-sqrt5 r) (u_i - v_i)^2 / l_i^2, dK/dlog sf2 = K - sn2 I,
-// dK/dlog sn2 = sn2 I.
+// dK/dlog l_i = sf2 (5/3) (1 + sqrt5 r) exp(-sqrt5 r) (u_i - v_i)^2 / l_i^2,
+// dK/dlog sf2 = K - sn2 I,  dK/dlog sn2 = sn2 I.
 // Cholesky: Eigen LLT; when it fails (K not numerically positive definite) the diagonal gets a
-// jitter of 1e-10 * sf2, multiplied by 10 until LLT succeeds (at most 1e-2 * sf2; beyond that the
+// jitter of 1e-10 sf2, multiplied by 10 until LLT succeeds, at most 1e-2 sf2; beyond that the
 // factorization has failed: the likelihood is then -inf, and SetData / SetHyperparameters throw
-// wbmo::Error).
+// wbmo::Error.
 #pragma once
 
 #include <vector>
