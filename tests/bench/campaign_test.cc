@@ -105,6 +105,10 @@ TEST(Campaign, SpecErrorsNameTheKey) {
   EXPECT_NE(off.ResultDefiningJson(), ok.ResultDefiningJson());
   EXPECT_THAT([&] { parse("algorithms:\n  - {name: ccmaes, budget: 5, early_stop: maybe}\n"); },
               ::testing::ThrowsMessage<Error>(::testing::HasSubstr("early_stop")));
+  // Our Bayesian optimizer is accepted by name like the others.
+  const CampaignSpec bo = parse("algorithms:\n  - {name: bo, label: BO, budget: 100, runs: 3}\n");
+  EXPECT_EQ(bo.algorithms[0].name, "bo");
+  EXPECT_EQ(bo.algorithms[0].budget, 100);
 }
 
 TEST(Campaign, HashCoversProblemAndAlgorithmsOnly) {
