@@ -95,3 +95,7 @@ optimization:
     - {name: ags, label: AGS, budget: 2000}
     - {name: cobyla, label: COBYLA, budget: 500}
     - {name: ccmaes, label: CCMA-ES, budget: 500, runs: 30, initial_step: 0.1}
+    # Beyond the paper (issue #15): our constrained Bayesian optimization (optim/
+    # bayesian_optimizer.h), a fifth of COBYLA's budget, 10 seeds (its initial design and
+    # candidates are random).
+    - {name: bo, label: BO, budget: 100, runs: 10}

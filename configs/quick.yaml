@@ -11,3 +11,4 @@ optimization:
     - {name: ags, label: AGS, budget: 60}
     - {name: cobyla, label: COBYLA, budget: 60}
     - {name: ccmaes, label: CCMA-ES, budget: 60, runs: 5, initial_step: 0.1}
+    - {name: bo, label: BO, budget: 60, runs: 2}

@@ -124,7 +124,8 @@ TEST(LiftBoxSource, ConfigsCarryAValidCampaignSection) {
     const LoadedCampaign c = LoadCampaign(file);
     std::vector<std::string> algs;
     for (const auto& a : c.spec.algorithms) algs.push_back(a.name);
-    EXPECT_EQ(algs, (std::vector<std::string>{"ags", "cobyla", "ccmaes"})) << name;
+    // The paper's three, then our Bayesian optimization (issue #15).
+    EXPECT_EQ(algs, (std::vector<std::string>{"ags", "cobyla", "ccmaes", "bo"})) << name;
     if (std::string(name) == "lift_box.yaml") {  // the paper's budgets (Section IV-B)
       EXPECT_EQ(c.spec.Algorithm("ags").budget, 2000);
       EXPECT_EQ(c.spec.Algorithm("cobyla").budget, 500);
@@ -132,6 +133,7 @@ TEST(LiftBoxSource, ConfigsCarryAValidCampaignSection) {
       EXPECT_EQ(c.spec.Algorithm("ccmaes").runs, 30);
       EXPECT_DOUBLE_EQ(*c.spec.Algorithm("ccmaes").initial_step, 0.1);
       EXPECT_EQ(c.spec.convergence_set, "all");
+      EXPECT_EQ(c.spec.Algorithm("bo").budget, 100);  // a fifth of COBYLA's
     } else {  // the quick campaign: small budgets (K = 60, 5 seeds)
       EXPECT_EQ(c.spec.Algorithm("ccmaes").budget, 60);
       EXPECT_EQ(c.spec.Algorithm("ccmaes").runs, 5);
