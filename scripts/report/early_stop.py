@@ -10,7 +10,10 @@ checks that
   * the replay to the end gives the recorded F and margins bit for bit (same physics, same
     build of the physics; a different one is reported, not hidden),
   * the early-stopped replay gives the same verdict for every roll-out, and the same F and
-    margins for every feasible one.
+    margins for every feasible one;
+and counts the infeasible roll-outs whose violated constraints (the set the CMA-ES updates)
+are the same both ways: a stopped roll-out reports grasp and return from the ticks it ran, as
+a fall does, so a constraint it would have met later can count as violated.
 The saving of the whole campaign is estimated per algorithm as (its roll-outs in the campaign)
 x (mean simulated seconds saved per sampled roll-out).
 
@@ -29,6 +32,10 @@ import wbmo
 
 # The optimizers that evaluate with early stop (optim::BudgetedEvaluator::Detail::kVerdict).
 VERDICT_ONLY = {"ccmaes"}
+
+
+def violated(evaluation):
+    return [g > 0 for g in evaluation["margins"]]
 
 
 def main():
@@ -53,8 +60,9 @@ def main():
     tasks = {}
     rng = random.Random(args.seed)
     print("| algorithm | roll-outs in the campaign | sampled | infeasible | sim s to the end "
-          "| sim s early-stopped | saved | same verdicts | recorded F and margins reproduced |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| sim s early-stopped | saved | same verdicts | same violated set (infeasible) "
+          "| recorded F and margins reproduced |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     total_saved = 0.0
     total_full = 0.0
     used_saved = 0.0
@@ -62,7 +70,7 @@ def main():
         pts = points[algo]
         sample = rng.sample(pts, min(args.sample, len(pts)))
         full = stopped = 0.0
-        infeasible = same_verdict = reproduced = 0
+        infeasible = same_verdict = same_violated = reproduced = 0
         for s, x, f, g, ok in sample:
             task = tasks.setdefault(s, base.with_set(s))
             a = task.evaluate(x, log=False)
@@ -74,6 +82,8 @@ def main():
             if a["feasible"]:
                 same = same and a["F"] == b["F"] and list(a["margins"]) == list(b["margins"])
             same_verdict += same
+            if not a["feasible"]:
+                same_violated += violated(a) == violated(b)
             recorded_g = [float("inf") if v is None else v for v in g]
             reproduced += a["F"] == f and list(a["margins"]) == recorded_g and a["feasible"] == ok
         n = len(sample)
@@ -83,7 +93,8 @@ def main():
         if algo in VERDICT_ONLY:
             used_saved += saved * len(pts)
         print(f"| {algo} | {len(pts)} | {n} | {infeasible} | {full:.1f} | {stopped:.1f} | "
-              f"{100 * (full - stopped) / full:.1f} % | {same_verdict}/{n} | {reproduced}/{n} |")
+              f"{100 * (full - stopped) / full:.1f} % | {same_verdict}/{n} | {same_violated}/{infeasible} "
+              f"| {reproduced}/{n} |")
     print()
     print(f"Estimated over the campaign's {total_full:.0f} simulated seconds: the early stop of the "
           f"algorithms that use it ({', '.join(sorted(VERDICT_ONLY))}) saves {used_saved:.0f} s "
