@@ -100,7 +100,8 @@ def rollout_pair(folder):
             continue
         x = r[key]
         label = key if key == "initial" else f"best ({x.get('unit', '')})"
-        out.append(f"<tr><td>{esc(label)}</td><td>{x['F']:.3f}</td><td>{x['feasible']}</td>"
+        cost = x["cost"] if "cost" in x else x["F"]  # task::EvaluationJson; "F" before session 6
+        out.append(f"<tr><td>{esc(label)}</td><td>{cost:.3f}</td><td>{x['feasible']}</td>"
                    f"<td>{esc(x.get('outcome', ''))}</td>")
         out += [f"<td>{x['margins'].get(n, float('nan')):+.4f}</td>" for n in names]
         out.append("</tr>")

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,7 +34,9 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 
 using wbmo::test::CliRun;
+using wbmo::test::Quote;
 using wbmo::test::ReadFile;
+using wbmo::test::Src;
 
 fs::path Scratch(const std::string& tag) { return wbmo::test::ScratchDir("benchmark_cli_" + tag); }
 
@@ -288,6 +291,20 @@ TEST(BenchmarkCli, ReportIsOneSelfContainedPage) {
     EXPECT_GE(pts.size(), k) << c.at("id");  // plus the last roll-out
     EXPECT_THAT(page, HasSubstr("<td>" + c.at("id").get<std::string>() + "</td>"));
   }
+  // A lift-box campaign's rollouts.json (bench::LiftBoxSource::WriteArtifacts): the initial and
+  // the best roll-out in task::EvaluationJson form, here two real roll-outs of the CLI.
+  const CliRun initial = Wbmo("rollout --config " + Quote(Src("configs/lift_box.yaml")) +
+                              " --set all --json");
+  ASSERT_EQ(initial.exit_code, 0) << initial.err;
+  json best = json::parse(initial.out);
+  best["unit"] = "all/cobyla/seed-1";
+  std::ofstream(dir / "out" / "rollouts.json")
+      << json{{"initial", json::parse(initial.out)}, {"best", best}}.dump();
+  ASSERT_EQ(Wbmo("report '" + (dir / "out").string() + "'").exit_code, 0);
+  const std::string with_rollouts = ReadFile(dir / "out" / "report.html");
+  EXPECT_THAT(with_rollouts,
+              HasSubstr(fmt::format("<td>{:.3f}</td>", best.at("cost").get<double>())));
+  EXPECT_THAT(with_rollouts, HasSubstr("best (all/cobyla/seed-1)"));
   const CliRun none = Wbmo("report '" + (dir / "nothing").string() + "'");
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_THAT(none.err, HasSubstr("results.json"));
