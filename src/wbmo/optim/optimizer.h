@@ -123,7 +123,8 @@ struct Options {
   std::uint64_t seed = 1;  // all randomness (CMA-ES draws; nlopt_srand for NLopt)
   // Initial step relative to the bound range (hi - lo) of each variable. CMA-ES: sigma_0 in
   // normalized coordinates (paper: 0.1). NLopt: nlopt_set_initial_step(step * (hi - lo)) when
-  // given, NLopt's own default otherwise.
+  // given, NLopt's own default otherwise. BO: the initial half-width of its trust region in
+  // normalized coordinates (default 0.2; bayesian_optimizer.h).
   std::optional<double> initial_step;
   // CMA-ES: stop when sigma (normalized coordinates) falls below this.
   double sigma_tolerance = 1e-10;
