@@ -64,6 +64,26 @@ class LiftBoxTest(unittest.TestCase):
         # The perturbation changes F: the comparison is not of two default runs.
         self.assertNotEqual(py["F"], self.box.evaluate(None, log=False)["F"])
 
+    def test_early_stop(self):
+        # A feasible roll-out is the same bit for bit; a CoM leaning far forward ends as
+        # 'stopped' (or falls first), sooner and with the same verdict as the whole roll-out.
+        x = perturbed_start(self.box)
+        whole = self.box.evaluate(x, log=False)
+        cut = self.box.evaluate(x, log=False, early_stop=True)
+        self.assertTrue(whole["feasible"])
+        self.assertEqual(cut["F"], whole["F"])
+        np.testing.assert_array_equal(cut["margins"], whole["margins"])
+        outcomes = set()
+        for lean in (0.02, 0.04, 0.06, 0.08, 0.1):
+            y = x.copy()
+            y[5:] += lean
+            whole = self.box.evaluate(y, log=False)
+            cut = self.box.evaluate(y, log=False, early_stop=True)
+            self.assertEqual(cut["feasible"], whole["feasible"], lean)
+            self.assertLessEqual(cut["steps"], whole["steps"], lean)
+            outcomes.add(cut["outcome"])
+        self.assertIn("stopped", outcomes)
+
     def test_log(self):
         e = self.box.evaluate(self.box.start)
         log = e["log"]
