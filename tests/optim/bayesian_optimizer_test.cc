@@ -259,6 +259,15 @@ TEST(BayesianOptimizer, G06FindsFeasiblePointFromInfeasibleStart) {
 // g07, g09, g10 at K = 200. Measured relative gaps (F* - f*) / |f*| on seeds 1-3: g07 0.67%,
 // 1.23%, 0.86%; g09 0.09%, 0.29%, 0.03%; g10 0.32%, 0.04%, 0.10%. Thresholds about 2.5x the
 // worst seed: a regression of the model or the search fails them.
+// Under the sanitizers the GP algebra runs ~80x slower (9 runs of K = 200 took 8 min): there
+// the same code paths run once per problem at K = 40 and only feasibility is checked; the
+// thresholds are the release build's business.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(BayesianOptimizer, HarderKnownProblemsAtTwoHundredEvaluations) {
   struct Case {
     const char* name;
@@ -266,9 +275,11 @@ TEST(BayesianOptimizer, HarderKnownProblemsAtTwoHundredEvaluations) {
   };
   for (const Case c : {Case{"g07", 0.03}, Case{"g09", 0.0075}, Case{"g10", 0.008}}) {
     auto p = MakeTestProblem(c.name);
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const Result r = RunBo(c.name, 200, seed);
+    for (std::uint64_t seed = 1; seed <= (kSanitized ? 1u : 3u); ++seed) {
+      const Result r = RunBo(c.name, kSanitized ? 40 : 200, seed);
       ASSERT_TRUE(r.feasible) << c.name << " seed " << seed;
+      EXPECT_EQ(r.evaluations, kSanitized ? 40 : 200) << c.name;
+      if (kSanitized) continue;
       EXPECT_LT((r.best_f - p->f_opt()) / std::abs(p->f_opt()), c.max_relative_gap)
           << c.name << " seed " << seed << " F* " << r.best_f;
     }

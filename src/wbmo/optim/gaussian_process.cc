@@ -32,6 +32,11 @@ Matern MaternOf(double r) {
 GaussianProcess::GaussianProcess(int dimension) : d_(dimension) {
   if (dimension < 1) throw Error(fmt::format("GaussianProcess: dimension {} < 1", dimension));
   theta_ = DefaultHyperparameters(dimension);
+  // A default-constructed Eigen::LLT leaves its status uninitialized, and copying a
+  // GaussianProcess (ConstrainedSurrogate holds them in a vector) would read it: UBSan's
+  // invalid enum load. Factorize a 1 x 1 identity so that every LLT has a defined state.
+  llt_.compute(Mat::Identity(1, 1));
+  work_.llt.compute(Mat::Identity(1, 1));
 }
 
 Vec GaussianProcess::LowerBounds(int dimension) {
