@@ -285,15 +285,8 @@ Result BayesianOptimizer::Minimize(Problem& problem, const Vec& x0, const Option
   const std::string algo = name();
   model_seconds_ = 0.0;
   model_iterations_ = 0;
-  if (const std::string bad = ValidateRun(problem, x0, options); !bad.empty()) {
-    Result r;
-    r.algorithm = algo;
-    r.status = Status::kInvalidProblem;
-    r.reason = bad;
-    r.budget = options.budget;
-    r.seed = options.seed;
-    return r;
-  }
+  if (std::string bad = ValidateRun(problem, x0, options); !bad.empty())
+    return InvalidRunResult(algo, std::move(bad), options);
   History own;
   History* h = history != nullptr ? history : &own;
   BudgetedEvaluator ledger(&problem, options, h);

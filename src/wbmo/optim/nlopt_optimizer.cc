@@ -169,13 +169,7 @@ std::vector<std::string> NloptOptimizer::SupportedNames() {
 Result NloptOptimizer::Minimize(Problem& problem, const Vec& x0, const Options& options,
                                 History* history) {
   auto invalid = [&](std::string reason) {
-    Result r;
-    r.algorithm = name_;
-    r.status = Status::kInvalidProblem;
-    r.reason = std::move(reason);
-    r.budget = options.budget;
-    r.seed = options.seed;
-    return r;
+    return InvalidRunResult(name_, std::move(reason), options);
   };
   if (std::string bad = ValidateRun(problem, x0, options); !bad.empty()) return invalid(bad);
   const int n = problem.dimension();

@@ -166,15 +166,8 @@ std::string DescribeViolations(const HistoryEntry& e, const std::vector<std::str
 Result OnePlusOneCmaesOptimizer::Minimize(Problem& problem, const Vec& x0, const Options& options,
                                           History* history) {
   const std::string algo = name();
-  if (const std::string bad = ValidateRun(problem, x0, options); !bad.empty()) {
-    Result r;
-    r.algorithm = algo;
-    r.status = Status::kInvalidProblem;
-    r.reason = bad;
-    r.budget = options.budget;
-    r.seed = options.seed;
-    return r;
-  }
+  if (std::string bad = ValidateRun(problem, x0, options); !bad.empty())
+    return InvalidRunResult(algo, std::move(bad), options);
   BudgetedEvaluator ledger(&problem, options, history);
   const double sigma0 = options.initial_step.value_or(0.1);
   OnePlusOneCmaes es(problem.lower(), problem.upper(), problem.num_constraints(), sigma0,

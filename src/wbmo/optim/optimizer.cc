@@ -137,6 +137,16 @@ std::string ValidateRun(const Problem& problem, const Vec& x0, const Options& op
   return "";
 }
 
+Result InvalidRunResult(const std::string& algorithm, std::string reason, const Options& options) {
+  Result r;
+  r.algorithm = algorithm;
+  r.status = Status::kInvalidProblem;
+  r.reason = std::move(reason);
+  r.budget = options.budget;
+  r.seed = options.seed;
+  return r;
+}
+
 BudgetedEvaluator::BudgetedEvaluator(Problem* problem, const Options& options, History* history)
     : problem_(problem),
       budget_(options.budget),

@@ -175,6 +175,8 @@ class Optimizer {
 
 // Empty when the problem, x0 and options are usable; otherwise what is wrong.
 std::string ValidateRun(const Problem& problem, const Vec& x0, const Options& options);
+// The Result of a run refused before any evaluation (Status::kInvalidProblem, `reason`).
+Result InvalidRunResult(const std::string& algorithm, std::string reason, const Options& options);
 
 // The evaluation ledger shared by all optimizers: evaluates, counts, enforces the budget,
 // records the History, tracks x0, F* and the least-violation point, calls the callback.
